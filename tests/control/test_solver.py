@@ -5,6 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from _scenes import build_reach_controller
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.optimize import minimize
 
 from poise.control.solver import QPWorkspace
@@ -88,3 +90,134 @@ def test_unknown_solver_is_rejected_with_the_choices():
     """An unknown solver name raises SolverError listing the known ones."""
     with pytest.raises(SolverError, match="solver must be one of"):
         QPWorkspace("gurobi")
+
+
+def _reference_solution(H, g, A, b, C, l, u):
+    """SLSQP's solution of the QP (independent of both solvers)."""
+    constraints = [{"type": "ineq", "fun": lambda x: u - C @ x, "jac": lambda x: -C}]
+    finite = l > -1e19
+    if finite.any():
+        constraints.append(
+            {"type": "ineq", "fun": lambda x: C[finite] @ x - l[finite], "jac": lambda x: C[finite]}
+        )
+    if len(b):
+        constraints.append({"type": "eq", "fun": lambda x: A @ x - b, "jac": lambda x: A})
+    reference = minimize(
+        lambda x: 0.5 * x @ H @ x + g @ x,
+        np.zeros(H.shape[0]),
+        jac=lambda x: H @ x + g,
+        constraints=constraints,
+        method="SLSQP",
+        options={"ftol": 1e-13, "maxiter": 1000},
+    )
+    assert reference.success
+    return reference.x
+
+
+def test_daqp_drops_dependent_equalities_and_keeps_their_solution():
+    """A repeated equality row and a sum of two rows (consistent): same x as without them."""
+    H, g, A, b, C, l, u = _random_qp()
+    dependent_A = np.vstack([A, A[0], A[0] + 2.0 * A[1]])
+    dependent_b = np.concatenate([b, b[:1], [b[0] + 2.0 * b[1]]])
+    expected = _reference_solution(H, g, A, b, C, l, u)
+    for solver in ("proxqp", "daqp"):
+        solution = QPWorkspace(solver).solve(H, g, dependent_A, dependent_b, C, l, u)
+        assert solution.status == "solved", solver
+        np.testing.assert_allclose(solution.x, expected, atol=1e-5)
+
+
+def test_daqp_inconsistent_dependent_equalities_are_reported_failed():
+    """The same row with two right-hand sides has no solution: 'failed', not a made-up x."""
+    H, g, A, b, C, l, u = _random_qp()
+    A2 = np.vstack([A, A[0]])
+    b2 = np.concatenate([b, b[:1] + 0.5])
+    assert QPWorkspace("daqp").solve(H, g, A2, b2, C, l, u).status == "failed"
+
+
+def test_daqp_bound_rows_give_the_same_solution_as_general_rows():
+    """Rows declared as bounds on single variables (scaled columns too) change nothing."""
+    H, g, A, b, C, _, _ = _random_qp()
+    n = H.shape[0]
+    columns = np.array([1, 4, 6])
+    unit_rows = np.zeros((3, n))
+    unit_rows[np.arange(3), columns] = 1.0
+    C_all = np.vstack([C, unit_rows])
+    l_all = np.concatenate([np.full(C.shape[0], -1e20), [-0.05, -0.1, -0.02]])
+    u_all = np.concatenate([0.5 * np.ones(C.shape[0]), [0.05, 0.1, 0.02]])
+    expected = _reference_solution(H, g, A, b, C_all, l_all, u_all)
+    rows = np.arange(C.shape[0], C.shape[0] + 3)
+    scale = np.linspace(1.0, 5.0, n)
+    solution = QPWorkspace("daqp").solve(
+        H, g, A, b, C_all, l_all, u_all, column_scale=scale, bounds=(rows, columns)
+    )
+    assert solution.status == "solved"
+    np.testing.assert_allclose(solution.x, expected, atol=1e-5)
+
+
+def test_daqp_semidefinite_hessian_falls_back_to_daqp_on_h():
+    """H without a Cholesky factor (a zero eigenvalue) still gets DAQP's own answer."""
+    H = np.diag([1.0, 1.0, 0.0])
+    g = np.array([-1.0, 0.0, 1.0])
+    C, l, u = np.array([[0.0, 0.0, -1.0]]), np.array([-1e20]), np.array([0.0])  # x₂ ≥ 0
+    solution = QPWorkspace("daqp").solve(H, g, np.zeros((0, 3)), np.zeros(0), C, l, u)
+    assert solution.status == "solved"
+    np.testing.assert_allclose(solution.x, [1.0, 0.0, 0.0], atol=1e-6)
+
+
+def _kkt_violation(H, g, A, b, C, l, u, x, active_tolerance=1e-7):
+    """Return the worst KKT violation of x: stationarity on its active set, multiplier signs.
+
+    The active set is read off x (rows within ``active_tolerance`` of a bound); the
+    multipliers are the least-squares solution of H x + g + Aᵀλ + C_Wᵀ μ = 0 with the
+    sign convention μ ≥ 0 on upper bounds, μ ≤ 0 on lower bounds.
+    """
+    value = C @ x
+    upper = np.abs(value - u) <= active_tolerance
+    lower = (np.abs(value - l) <= active_tolerance) & ~upper
+    rows = np.vstack([A, C[upper], C[lower]])
+    multipliers, *_ = np.linalg.lstsq(rows.T, -(H @ x + g), rcond=None)
+    stationarity = np.abs(H @ x + g + rows.T @ multipliers).max()
+    equalities = A.shape[0]
+    upper_count = int(upper.sum())
+    wrong_sign = np.concatenate(
+        [
+            -multipliers[equalities : equalities + upper_count],
+            multipliers[equalities + upper_count :],
+            [0.0],
+        ]
+    ).max()
+    return max(float(stationarity), float(wrong_sign))
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1))
+def test_daqp_least_distance_form_solves_random_qps_exactly(seed):
+    """For any strictly convex feasible QP, DAQP's least-distance path returns a KKT point.
+
+    Its x is feasible, stationary on its active set with multipliers of the right
+    sign (an optimality certificate independent of the solver), and no worse than
+    ProxQP's answer on the objective.
+    """
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(3, 12))
+    factor = rng.standard_normal((n, n))
+    H = factor @ factor.T + 1e-3 * np.eye(n)
+    g = rng.standard_normal(n)
+    A = rng.standard_normal((int(rng.integers(0, n // 2 + 1)), n))
+    feasible = rng.standard_normal(n)
+    b = A @ feasible
+    C = rng.standard_normal((int(rng.integers(1, 2 * n)), n))
+    slack = np.abs(rng.standard_normal(C.shape[0]))
+    u = C @ feasible + slack
+    l = np.where(rng.random(C.shape[0]) < 0.5, -1e20, C @ feasible - slack)
+    daqp = QPWorkspace("daqp").solve(H, g, A, b, C, l, u)
+    proxqp = QPWorkspace("proxqp").solve(H, g, A, b, C, l, u)
+    assert daqp.status == proxqp.status == "solved"
+    assert daqp.primal_residual <= 1e-8
+    scale = 1.0 + np.abs(g).max() + np.abs(H).max() * np.abs(daqp.x).max()
+    assert _kkt_violation(H, g, A, b, C, l, u, daqp.x) <= 1e-7 * scale
+
+    def objective(x):
+        return 0.5 * x @ H @ x + g @ x
+
+    assert objective(daqp.x) <= objective(proxqp.x) + 1e-8 * scale

@@ -63,6 +63,7 @@ from poise.simulate.motions import (
 )
 
 __all__ = [
+    "FRICTION_MARGIN",
     "ISCHIAL_RELEASE_MARGIN",
     "ISCHIAL_SITES",
     "SEATED_SOLVER",
@@ -92,6 +93,8 @@ SEAT_CENTRE_BEHIND_THIGH: Final[float] = 0.1  # [m] seat centre behind the thigh
 #: drifts leave these equalities inconsistent by ~1e-5: ProxQP then declares most
 #: steps infeasible and relaxes them, DAQP (dual active set) solves them.
 SEATED_SOLVER: Final = "daqp"
+FRICTION_MARGIN: Final[float] = 0.9
+"""Fraction of the surfaces' friction coefficient that the controller's cones use [-]."""
 COM_STIFFNESS: Final[float] = 30.0  # [1/s²]
 POSTURE_STIFFNESS: Final[float] = 20.0  # [1/s²]
 POSTURE_WEIGHT: Final[float] = 1.0  # [-] relative to the contact-force regularisation
@@ -289,9 +292,15 @@ def build_sit_to_stand(
     rise_time: float = 1.5,
     duration: float = 4.5,
     friction: float = DEFAULT_FRICTION,
+    friction_margin: float = FRICTION_MARGIN,
     settings: ControllerSettings | None = None,
 ) -> MotionSetup:
     """Return the sit-to-stand setup (see the module docstring).
+
+    ``friction`` [-] is the floor's and the seat's Coulomb coefficient in the engines;
+    the controller's cones use ``friction_margin`` × ``friction`` (a fraction in
+    (0, 1]): planned at the true coefficient, the feet sit on their cone's edge at the
+    lean before seat-off, and any difference of contact model slides them.
 
     ``foot_tuck`` [deg] is the extra knee flexion (and ankle dorsiflexion, keeping
     the soles flat) of the seated start, within the ankle's 20° range and at least 3° from it (the
@@ -346,7 +355,10 @@ def build_sit_to_stand(
     standing_pelvis = standing[:3] + offset
     lean_com = np.array([heel_x + com_over_feet, com[1], com[2]])
 
-    contacts = [Contact.at_site(mannequin, name, friction) for name in (*FOOT_SITES, *SEAT_SITES)]
+    if not (0.0 < friction_margin <= 1.0):
+        raise ModelError(f"friction_margin must be in (0, 1], got {friction_margin!r}")
+    planned = friction * friction_margin
+    contacts = [Contact.at_site(mannequin, name, planned) for name in (*FOOT_SITES, *SEAT_SITES)]
     com_task = CoMTask(
         MinimumJerkReference(com, lean_com, 0.0, lean_time),
         mask=(True, True, False),
