@@ -28,7 +28,7 @@ import pinocchio as pin
 
 from poise.balance.cop import compute_cop
 from poise.balance.static_region import com_margin
-from poise.balance.support import compute_support_margin, support_polygon
+from poise.balance.support import support_polygon
 from poise.balance.xcom import margin_of_stability, xcom
 from poise.balance.zmp import compute_zmp
 from poise.contact.contact import Contact
@@ -37,6 +37,7 @@ from poise.control.contact_terms import contact_name
 from poise.control.controller import WholeBodyController
 from poise.control.result import ControlStepResult
 from poise.errors import ContactError, GeometryError, SimulationError, SolverError
+from poise.geometry.polygon import signed_distance
 from poise.simulate.engines.base import Engine, EngineStep
 from poise.simulate.events import Event, EventDetector
 from poise.simulate.ideal import integrate_ideal
@@ -238,7 +239,7 @@ def _measure(
     xcom_margin = float("nan")
     try:
         polygon = support_polygon(stance)
-        margin = compute_support_margin(stance, com)
+        margin = signed_distance(polygon, com[:2])  # balance.compute_support_margin
         height = float(com[2]) - ground
         if height > 0.0:
             extrapolated = xcom(com, com_velocity, height)
