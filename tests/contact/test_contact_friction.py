@@ -153,3 +153,13 @@ def test_negative_friction_cone_raises():
     """FrictionCone(μ < 0) raises ContactError."""
     with pytest.raises(ContactError, match="mu"):
         FrictionCone(-1.0)
+
+
+def test_a_pyramid_is_built_once_and_is_read_only():
+    """The same (μ, edges, approximation) give the same frozen pyramid, arrays read-only."""
+    first = compute_friction_pyramid(0.55, 7, "outer")
+    assert compute_friction_pyramid(0.55, 7, "outer") is first
+    assert not first.rays.flags.writeable and not first.halfspaces.flags.writeable
+    with pytest.raises(ValueError):
+        first.rays[0, 0] = 1.0
+    assert compute_friction_pyramid(0.55, 7, "inner") is not first

@@ -224,3 +224,29 @@ def test_bad_edges_and_approximation_raise():
         stance.contact_wrench_cone(edges=2)
     with pytest.raises(ContactError, match="approximation must be 'inner' or 'outer'"):
         stance.contact_wrench_cone(approximation="exact")
+
+
+@pytest.mark.parametrize(
+    "contact",
+    [
+        Contact.frictionless([0.1, 0.2, 0.3], [0.0, 0.2, 1.0]),
+        Contact.point([0.3, -0.1, 0.9], [-1.0, 0.1, 0.2], 0.6),
+        Contact.soft_finger([0.2, 0.4, 1.0], [0.0, -1.0, 0.3], 0.5, 0.02),
+        Contact.line([0.0, 0.0, 0.2], [0.1, 0.05, 0.2], [0.0, 0.0, 1.0], 0.4),
+        Contact.rectangle([0.04, 0.1, 0.0], [0.1, 0.0, 1.0], 0.12, 0.05, 0.8),
+        Contact.surface([[0, 0, 0], [0.1, 0, 0], [0.1, 0.1, 0], [0, 0.12, 0]], [0, 0, 1], 0.3),
+    ],
+)
+@pytest.mark.parametrize(("edges", "approximation"), [(None, "inner"), (6, "outer")])
+def test_force_generators_are_forces_at_points_and_couples(contact, edges, approximation):
+    """(f, (p − o) × f + m) is the wrench generator at o, column for column."""
+    point = np.array([0.3, -0.2, 0.5])
+    forces, points, couples = contact.compute_force_generators(edges, approximation)
+    moments = np.cross(points - point, forces.T).T + couples
+    expected = contact.compute_wrench_generators(point, edges, approximation)
+    assert np.allclose(np.vstack([forces, moments]), expected, atol=1e-12)
+    assert np.allclose(np.linalg.norm(forces, axis=0), 1.0)
+    if contact.kind != "soft_finger":
+        assert not np.any(couples)
+    local = contact.compute_local_generators(edges, approximation)
+    assert np.allclose(contact.normal @ forces, local[2])

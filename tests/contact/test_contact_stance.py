@@ -336,3 +336,13 @@ def test_force_closure_grasp_has_the_whole_space_as_wrench_cone():
     assert all(cone.contains(wrench) for wrench in rng.normal(size=(50, 6)))
     assert cone.contains_each(rng.normal(size=(5, 6))).all()
     assert cone.compute_violation(np.ones(6)) == -np.inf
+
+
+def test_contact_points_are_a_new_array_each_time():
+    """The stance keeps its contact points; a caller editing the array changes nothing."""
+    stance = Stance([Contact.rectangle([0.0, 0.1, 0.0], [0, 0, 1], 0.1, 0.05, 0.7)])
+    points = stance.compute_contact_points()
+    expected = np.array(points)
+    points[:] = 0.0
+    assert np.array_equal(stance.compute_contact_points(), expected)
+    assert np.array_equal(expected, stance.contacts[0].points)

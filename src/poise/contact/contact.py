@@ -291,8 +291,8 @@ class Contact:
     @property
     def points(self) -> np.ndarray:
         """Points bearing the forces in the parent frame, (k, 3) [m] (a new array)."""
-        local = np.column_stack([self.vertices, np.zeros(len(self.vertices))])
-        return self.frame.compute_points(local)
+        # R (x, y, 0) + p: the vertices' plane is spanned by the frame's first two axes
+        return self.vertices @ self.frame.rotation[:, :2].T + self.frame.position
 
     @property
     def friction_cone(self) -> FrictionCone:
@@ -343,11 +343,41 @@ class Contact:
             twist = np.zeros((3, rays.shape[1]))
             twist[2] = self.torsion * rays[2]
             return np.hstack([np.vstack([rays, twist]), np.vstack([rays, -twist])])
-        blocks = []
-        for x, y in self.vertices:
-            point = np.array([x, y, 0.0])
-            blocks.append(np.vstack([rays, np.cross(point, rays.T).T]))
-        return np.hstack(blocks)
+        # p × r for p = (x, y, 0): (y r_z, −x r_z, x r_y − y r_x), every vertex at once;
+        # column v·n + k holds vertex v and edge k
+        x, y = self.vertices[:, :1], self.vertices[:, 1:]
+        generators = np.empty((6, len(self.vertices), rays.shape[1]))
+        generators[:3] = rays[:, None, :]
+        generators[3] = y * rays[2]
+        generators[4] = -x * rays[2]
+        generators[5] = x * rays[1] - y * rays[0]
+        return generators.reshape(6, -1)
+
+    def compute_force_generators(
+        self, edges: int | None = None, approximation: str = "inner"
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        r"""Return the generators as forces at points plus pure couples, parent frame.
+
+        Column k of :meth:`compute_wrench_generators` at a point :math:`o` is
+        :math:`(f_k,\ (p_k - o) \times f_k + m_k)`; this returns the unit forces
+        :math:`f` (3, K), their application points :math:`p` (K, 3) [m] and the couples
+        :math:`m` (3, K) (a soft finger's torsion, zero otherwise), in that column order.
+        """
+        self.compute_label(edges, approximation)
+        rays = self._compute_pyramid_rays(edges, approximation)
+        rotation = self.frame.rotation
+        forces = rotation @ rays
+        count = rays.shape[1]
+        if self.kind == "soft_finger":
+            twist = np.outer(rotation[:, 2], self.torsion * rays[2])  # R (0, 0, ξ r_z)
+            points = np.repeat(self.frame.position[None, :], 2 * count, axis=0)
+            return (
+                np.concatenate([forces, forces], axis=1),
+                points,
+                np.concatenate([twist, -twist], axis=1),
+            )
+        forces = np.concatenate([forces] * len(self.vertices), axis=1)
+        return forces, self.points.repeat(count, axis=0), np.zeros_like(forces)
 
     def compute_local_halfspaces(
         self, edges: int | None = None, approximation: str = "inner"

@@ -12,6 +12,7 @@ Wrenches are :math:`w = (f, \tau)`, force first [N, N·m].
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any, Final
 
@@ -69,16 +70,26 @@ def compute_wrench_rotation(rotation: np.ndarray) -> np.ndarray:
     return block
 
 
+_IDENTITY: Final[np.ndarray] = np.eye(3)
+_IDENTITY.setflags(write=False)
+
+
+def _determinant(matrix: np.ndarray) -> float:
+    """Determinant of a 3×3 matrix (cofactor expansion along the first row), plain floats."""
+    (a, b, c), (d, e, f), (g, h, i) = matrix.tolist()
+    return float(a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g))
+
+
 def check_rotation(rotation: Any) -> np.ndarray:
     """Return ``rotation`` as a proper 3×3 rotation matrix or raise :class:`ContactError`."""
     matrix = np.array(rotation, dtype=float)
     if matrix.shape != (3, 3):
         raise ShapeError(f"rotation must have shape (3, 3), got {matrix.shape}")
-    error = np.max(np.abs(matrix.T @ matrix - np.eye(3)))
-    if not np.isfinite(error) or error > ORTHONORMALITY_TOLERANCE or np.linalg.det(matrix) < 0:
+    error = float(np.abs(matrix.T @ matrix - _IDENTITY).max())
+    if not math.isfinite(error) or error > ORTHONORMALITY_TOLERANCE or _determinant(matrix) < 0:
         raise ContactError(
             "rotation must be a proper rotation matrix (RᵀR = I, det R = +1), got deviation "
-            f"{error:.3g} and det {np.linalg.det(matrix):.3g}; orthonormalize it first"
+            f"{error:.3g} and det {_determinant(matrix):.3g}; orthonormalize it first"
         )
     return matrix
 
@@ -112,27 +123,39 @@ class ContactFrame:
         aligned with the normal, made orthogonal to it).
         """
         normal_vector = as_vector("normal", normal)
-        length = float(np.linalg.norm(normal_vector))
+        # 3-vectors in plain floats: NumPy's per-call cost exceeds the arithmetic here
+        nx, ny, nz = normal_vector.tolist()
+        length = math.sqrt(nx * nx + ny * ny + nz * nz)
         if length < DIRECTION_TOLERANCE:
             raise ContactError(
                 f"normal must be a non-zero vector, got {normal_vector.tolist()} "
                 f"(norm {length:.3g}); give the contact normal pointing into the body"
             )
-        z_axis = normal_vector / length
+        zx, zy, zz = nx / length, ny / length, nz / length
         if tangent is None:
-            seed = np.eye(3)[int(np.argmin(np.abs(z_axis)))]
+            # the world axis least aligned with the normal (the first one on ties)
+            least = min(range(3), key=(abs(zx), abs(zy), abs(zz)).__getitem__)
+            sx, sy, sz = (1.0 if axis == least else 0.0 for axis in range(3))
         else:
-            seed = as_vector("tangent", tangent)
-        x_axis = seed - (seed @ z_axis) * z_axis
-        x_length = float(np.linalg.norm(x_axis))
-        if x_length < DIRECTION_TOLERANCE * max(1.0, float(np.linalg.norm(seed))):
+            sx, sy, sz = as_vector("tangent", tangent).tolist()
+        along = sx * zx + sy * zy + sz * zz
+        tx, ty, tz = sx - along * zx, sy - along * zy, sz - along * zz
+        x_length = math.sqrt(tx * tx + ty * ty + tz * tz)
+        if x_length < DIRECTION_TOLERANCE * max(1.0, math.sqrt(sx * sx + sy * sy + sz * sz)):
             raise ContactError(
-                f"tangent must not be parallel to the normal, got tangent {seed.tolist()} "
+                f"tangent must not be parallel to the normal, got tangent {[sx, sy, sz]} "
                 f"and normal {normal_vector.tolist()}; give a direction in the contact plane"
             )
-        x_axis /= x_length
-        y_axis = np.cross(z_axis, x_axis)
-        return cls(position, np.column_stack([x_axis, y_axis, z_axis]))
+        tx, ty, tz = tx / x_length, ty / x_length, tz / x_length
+        # y = z × x
+        rotation = np.array(
+            [
+                [tx, zy * tz - zz * ty, zx],
+                [ty, zz * tx - zx * tz, zy],
+                [tz, zx * ty - zy * tx, zz],
+            ]
+        )
+        return cls(position, rotation)
 
     @property
     def normal(self) -> np.ndarray:

@@ -26,6 +26,7 @@ outer one :math:`|f_x|, |f_y| \le \mu f_z` (:attr:`FrictionPyramid.pyramid_mu` o
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import Any, Final, Literal
@@ -57,6 +58,10 @@ MINIMUM_EDGES: Final[int] = 3
 
 MEMBERSHIP_TOLERANCE: Final[float] = 1e-9  # [unitless], relative to the force norm
 """Slack accepted by membership tests, relative to the norm of the tested vector."""
+
+
+_PYRAMID_CACHE_SIZE: Final[int] = 256
+"""Pyramids kept, by (μ, edges, approximation): a stance's contacts share a few."""
 
 
 def check_edges(edges: Any) -> int:
@@ -122,8 +127,12 @@ def compute_friction_pyramid(
     H-form is the ray :math:`f_x = f_y = 0 \le f_z`.
     """
     mu = as_nonnegative("mu", mu, "(unitless Coulomb coefficient)")
-    count = check_edges(edges)
-    label = check_approximation(approximation)
+    return _build_friction_pyramid(mu, check_edges(edges), check_approximation(approximation))
+
+
+@functools.lru_cache(maxsize=_PYRAMID_CACHE_SIZE)
+def _build_friction_pyramid(mu: float, count: int, label: Approximation) -> FrictionPyramid:
+    """The pyramid of checked arguments; shared, as it is frozen and its arrays read-only."""
     half_step = math.pi / count
     pyramid_mu = mu if label == "inner" else mu / math.cos(half_step)
     edge_angles = (2.0 * np.arange(count) + 1.0) * half_step

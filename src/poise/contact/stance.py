@@ -26,7 +26,6 @@ import numpy as np
 
 from poise.contact._validation import as_nonnegative, as_vector
 from poise.contact.contact import Contact
-from poise.contact.frame import compute_wrench_transport
 from poise.contact.friction import check_approximation
 from poise.contact.wrench_cone import ContactWrenchCone, Label
 from poise.errors import ContactError, ShapeError
@@ -97,8 +96,8 @@ class StanceGenerators:
     approximation: Label
 
     def __post_init__(self) -> None:
-        for item in dataclasses.fields(self):
-            value = getattr(self, item.name)
+        for name in _GENERATOR_ARRAYS:
+            value = getattr(self, name)
             if isinstance(value, np.ndarray):
                 value.setflags(write=False)
 
@@ -111,6 +110,11 @@ class StanceGenerators:
                 f"got {vector.shape}; give one weight per generator column"
             )
         return self.wrench_generators @ vector
+
+
+_GENERATOR_ARRAYS: Final[tuple[str, ...]] = tuple(
+    item.name for item in dataclasses.fields(StanceGenerators) if item.name != "approximation"
+)
 
 
 @dataclass(frozen=True, eq=False)
@@ -134,6 +138,14 @@ class SupportPolygon:
     plane_normal: np.ndarray
     plane_point: np.ndarray
     height: float
+
+
+def _cross_columns(first: np.ndarray, second: np.ndarray) -> np.ndarray:
+    """Column-wise cross products of two (3, K) arrays, written out: ``np.cross`` costs
+    more than the arithmetic itself on arrays this small."""
+    x1, y1, z1 = first
+    x2, y2, z2 = second
+    return np.array([y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2])
 
 
 def _as_contacts(contacts: Iterable[Any]) -> tuple[Contact, ...]:
@@ -193,43 +205,32 @@ class Stance:
         """Return the stacked generators of every contact at ``point`` (a StanceGenerators)."""
         self._check_in_world("compute_generators")
         target = as_vector("point", point)
-        wrench_blocks, points, owners = [], [], []
-        count = len(self.contacts)
-        for index, contact in enumerate(self.contacts):
-            block = contact.compute_wrench_generators(None, edges, approximation)
-            # Generators come force point by force point, the same number for each.
-            application = np.repeat(contact.points, block.shape[1] // len(contact.points), axis=0)
-            wrench_blocks.append(compute_wrench_transport(contact.frame.position, target) @ block)
-            points.append(application)
-            owners.append(np.full(block.shape[1], index))
-        generators = np.hstack(wrench_blocks)
-        application_points = np.vstack(points)
-        # (p - o) × f column by column, written out: np.cross costs more than the product
-        # itself on arrays this small, and this is the same arithmetic
-        arm = (application_points - target).T
-        force = generators[:3]
-        moments = np.array(
-            [
-                arm[1] * force[2] - arm[2] * force[1],
-                arm[2] * force[0] - arm[0] * force[2],
-                arm[0] * force[1] - arm[1] * force[0],
-            ]
-        )
-        contact_index = np.concatenate(owners)
-        normal_force_matrix = np.zeros((count, generators.shape[1]))
-        for index, contact in enumerate(self.contacts):
-            columns = contact_index == index
-            normal_force_matrix[index, columns] = contact.normal @ generators[:3, columns]
+        contacts = self.contacts
+        parts = [contact.compute_force_generators(edges, approximation) for contact in contacts]
+        force = np.concatenate([forces for forces, _, _ in parts], axis=1)
+        application_points = np.concatenate([points for _, points, _ in parts])
+        couples = np.concatenate([couple for _, _, couple in parts], axis=1)
+        # (3.19)–(3.20): the wrench at the point of a force f at p and a couple m
+        moment = _cross_columns((application_points - target).T, force) + couples
+        generators = np.concatenate([force, moment])
+        counts = [forces.shape[1] for forces, _, _ in parts]
+        normal_force_matrix = np.zeros((len(contacts), force.shape[1]))
+        start = 0
+        for index, (contact, (forces, _, _)) in enumerate(zip(contacts, parts, strict=True)):
+            normal_force_matrix[index, start : start + counts[index]] = (
+                contact.frame.rotation[:, 2] @ forces
+            )
+            start += counts[index]
         return StanceGenerators(
             point=target,
             wrench_generators=generators,
-            force_directions=generators[:3].copy(),
+            force_directions=force,
             application_points=application_points,
-            couples=generators[3:] - moments,
-            contact_index=contact_index,
+            couples=couples,
+            contact_index=np.repeat(np.arange(len(contacts)), counts),
             normal_force_matrix=normal_force_matrix,
-            min_normal_force=np.array([c.min_normal_force for c in self.contacts]),
-            max_normal_force=np.array([c.max_normal_force for c in self.contacts]),
+            min_normal_force=np.array([c.min_normal_force for c in contacts]),
+            max_normal_force=np.array([c.max_normal_force for c in contacts]),
             approximation=self.compute_label(edges, approximation),
         )
 
@@ -281,7 +282,11 @@ class Stance:
     def compute_contact_points(self) -> np.ndarray:
         """Return every point bearing a force, (K, 3) [m], world frame, contact by contact."""
         self._check_in_world("compute_contact_points")
-        return np.vstack([contact.points for contact in self.contacts])
+        points = self._cache.get(("contact_points",))
+        if points is None:
+            points = np.vstack([contact.points for contact in self.contacts])
+            self._cache[("contact_points",)] = points
+        return np.array(points)
 
     def compute_plane(
         self, tolerance: float = COPLANARITY_TOLERANCE
