@@ -89,9 +89,10 @@ SURFACE_OVERLAP: Final[float] = 1e-5  # [m]
 SEAT_HALF_EXTENTS: Final[tuple[float, float]] = (0.25, 0.25)  # [m] along x and y
 SEAT_CENTRE_BEHIND_THIGH: Final[float] = 0.1  # [m] seat centre behind the thigh sites
 #: The default QP solver of the seated motions. Seat and feet together over-constrain
-#: the legs (30 contact rows, rank 18), and on MuJoCo's soft contacts the measured
-#: drifts leave these equalities inconsistent by ~1e-5: ProxQP then declares most
-#: steps infeasible and relaxes them, DAQP (dual active set) solves them.
+#: the legs (30 contact rows, rank 18). Projected onto the contact Jacobian's range
+#: (poise.control.contact_range) the rows are consistent, but the independent ones are
+#: nearly dependent (pivots down to 1e-5 of the largest): ProxQP still relaxes 395 of
+#: the 4,000 sit-to-stand steps on MuJoCo, DAQP (dual active set) none.
 SEATED_SOLVER: Final = "daqp"
 FRICTION_MARGIN: Final[float] = 0.9
 """Fraction of the surfaces' friction coefficient that the controller's cones use [-]."""
