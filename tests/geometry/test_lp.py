@@ -150,3 +150,48 @@ def test_programs_solve_on_a_thread_whose_scheduler_another_user_sized() -> None
     assert not failures, failures
     _assert_solves(program)
     assert program._threads == size
+
+
+def test_solve_with_cost_is_set_cost_then_solve() -> None:
+    """Replacing the cost and solving at once gives the same optimum as the two steps."""
+    matrix = np.array([[1.0, 2.0], [3.0, 1.0]])
+    first = LinearProgram(np.zeros(2), matrix, None, [4.0, 6.0], 0.0)
+    second = LinearProgram(np.zeros(2), matrix, None, [4.0, 6.0], 0.0)
+    for cost in ([-1.0, -1.0], [0.0, -1.0], [-1.0, 0.5]):
+        first.set_cost(np.array(cost))
+        expected = first.solve()
+        result = second.solve_with_cost(np.array(cost))
+        assert result.status == expected.status == "optimal"
+        assert np.array_equal(result.x, expected.x) and result.objective == expected.objective
+
+
+def test_a_released_model_is_reused_emptied_with_the_same_answers() -> None:
+    """The next program on the thread takes the released model and solves as a new one would."""
+    matrix = np.array([[1.0, 1.0, 1.0], [1.0, -2.0, 0.5]])
+    bounds = np.array([1.0, 0.0])
+    costs = [np.array([-1.0, 0.0, 0.2]), np.array([0.3, -1.0, 0.0]), np.array([0.0, 0.1, -1.0])]
+
+    def answers(program: LinearProgram) -> list[np.ndarray]:
+        return [np.array(program.solve_with_cost(cost).x) for cost in costs]
+
+    fresh = answers(LinearProgram(np.zeros(3), matrix, bounds, bounds, 0.0, simplex="primal"))
+    lp._SPARE_MODELS.__dict__.pop("models", None)  # this thread's spare models: none
+    used = LinearProgram(np.zeros(4), np.ones((1, 4)), 1.0, 1.0, 0.0, simplex="primal")
+    used.solve_with_cost(np.array([1.0, -1.0, 0.0, 2.0]))
+    model = used._model
+    used.release()
+    with pytest.raises(AttributeError):
+        used.solve()
+    again = LinearProgram(np.zeros(3), matrix, bounds, bounds, 0.0, simplex="primal")
+    assert again._model is model and again.variable_count == 3 and again.row_count == 2
+    for expected, result in zip(fresh, answers(again), strict=True):
+        assert np.array_equal(expected, result)
+
+
+def test_a_program_with_an_iteration_limit_keeps_its_model() -> None:
+    """The limit is a HiGHS option: a limited model is never handed to another program."""
+    limited = LinearProgram(np.array([-1.0]), np.array([[1.0]]), None, 1.0, 0.0, iteration_limit=5)
+    model = limited._model
+    limited.release()
+    other = LinearProgram(np.array([-1.0]), np.array([[1.0]]), None, 1.0, 0.0)
+    assert other._model is not model

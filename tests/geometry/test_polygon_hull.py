@@ -167,3 +167,14 @@ def test_a_sliver_keeps_its_far_end() -> None:
     assert hull.tolist() == [[0.0, 0.0], [2.0, 1e-14]]
     collinear = convex_hull([[0.0, 0.0], [2.0, 1e-14], [1.0, 0.0], [1.0, 0.0], [1.5, 1e-15]])
     assert collinear.tolist() == [[0.0, 0.0], [2.0, 1e-14]]
+
+
+@given(seeds, st.integers(min_value=3, max_value=16))
+def test_small_and_large_inputs_give_the_same_hull(seed: int, count: int) -> None:
+    """A set and the same set repeated past 32 points (the plain-Python bound) have one hull."""
+    rng = np.random.default_rng(seed)
+    points = rng.standard_normal((count, 2))
+    points[: count // 2] = np.round(points[: count // 2], 1)  # collinear and repeated points
+    repeated = np.vstack([points[::-1], *([points] * (32 // count + 1))])
+    assert repeated.shape[0] > 32
+    assert np.array_equal(convex_hull(points), convex_hull(repeated))

@@ -239,9 +239,10 @@ def _flat_ground_region(
 ) -> StaticComRegion | None:
     """Return the closed-form region of contacts on flat ground, else ``None``."""
     points = stance.compute_contact_points()
-    normals = np.array([contact.normal for contact in stance.contacts])
-    if np.ptp(points[:, 2]) > FLAT_GROUND_TOLERANCE:
+    heights = points[:, 2]
+    if heights.max() - heights.min() > FLAT_GROUND_TOLERANCE:
         return None
+    normals = np.array([contact.normal for contact in stance.contacts])
     if np.max(np.abs(normals[:, :2])) > FLAT_GROUND_TOLERANCE or np.min(normals[:, 2]) <= 0.0:
         return None
     hull = convex_hull(points[:, :2])

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Final, Generic, TypeVar
 
 import numpy as np
@@ -31,12 +30,67 @@ _START_ANGLES: Final[tuple[float, ...]] = (0.5 * np.pi, 7.0 * np.pi / 6.0, 11.0 
 _Answer = TypeVar("_Answer")  # what a shot returns instead of a point: an empty or unbounded set
 
 
-@dataclass
 class _Shot:
-    direction: np.ndarray
-    support: float
-    point: np.ndarray
-    closed: bool = False  # the edge from this shot's point to the next one's is exact
+    """A shot: its unit direction :math:`c`, the support :math:`h(c)` and the point found.
+
+    The coordinates are kept as plain floats, the refinement's 2-D arithmetic being far
+    cheaper on them than on NumPy arrays; ``direction`` and ``point`` give arrays (2,).
+    """
+
+    __slots__ = ("closed", "direction_x", "direction_y", "support", "x", "y")
+
+    def __init__(
+        self,
+        direction: np.ndarray | tuple[float, float],
+        support: float,
+        point: np.ndarray | tuple[float, float],
+        closed: bool = False,
+    ) -> None:
+        direction_x, direction_y = (
+            direction.tolist() if isinstance(direction, np.ndarray) else direction
+        )
+        x, y = point.tolist() if isinstance(point, np.ndarray) else point
+        self.direction_x: float = direction_x
+        self.direction_y: float = direction_y
+        self.support = float(support)
+        self.x: float = x
+        self.y: float = y
+        self.closed = closed  # the edge from this shot's point to the next one's is exact
+
+    @property
+    def direction(self) -> np.ndarray:
+        """The unit direction (2,) (a new array)."""
+        return np.array([self.direction_x, self.direction_y])
+
+    @property
+    def point(self) -> np.ndarray:
+        """The point found (2,) (a new array)."""
+        return np.array([self.x, self.y])
+
+
+def _apex_coordinates(first: _Shot, second: _Shot) -> tuple[float, float, float]:
+    """:func:`_apex` as plain floats: the apex's x, y and its height above the edge."""
+    ax, ay = first.x, first.y
+    ex, ey = second.x - ax, second.y - ay
+    length = math.hypot(ex, ey)
+    nx, ny = ey / length, -ex / length
+    px, py = first.direction_x, first.direction_y
+    qx, qy = second.direction_x, second.direction_y
+    sine = px * qy - py * qx
+    angle = math.atan2(sine, px * qx + py * qy) % (2.0 * math.pi)
+    mx, my = ax + 0.5 * ex, ay + 0.5 * ey
+    if angle >= math.pi - _ROUND_OFF:
+        height = length * _FAR_APEX
+        return mx + nx * height, my + ny * height, height
+    limit = 0.5 * length * math.tan(0.5 * angle)
+    if abs(sine) > _ROUND_OFF:
+        hp, hq = first.support, second.support
+        x = (hp * qy - py * hq) / sine  # Cramer's rule on [p; q] y = [h_p; h_q]
+        y = (px * hq - hp * qx) / sine
+        height = nx * (x - ax) + ny * (y - ay)
+        if -_ROUND_OFF * length <= height <= limit * (1.0 + _ROUND_OFF) + _ROUND_OFF * length:
+            return x, y, height
+    return mx + nx * limit, my + ny * limit, limit
 
 
 def _apex(first: _Shot, second: _Shot) -> tuple[np.ndarray, float]:
@@ -49,31 +103,13 @@ def _apex(first: _Shot, second: _Shot) -> tuple[np.ndarray, float]:
     outside that band (nearly parallel lines, LP round-off) is replaced by the
     farthest admissible apex, which keeps the outer polygon an outer bound.
     """
-    ax, ay = float(first.point[0]), float(first.point[1])
-    ex, ey = float(second.point[0]) - ax, float(second.point[1]) - ay
-    length = math.hypot(ex, ey)
-    nx, ny = ey / length, -ex / length
-    px, py = float(first.direction[0]), float(first.direction[1])
-    qx, qy = float(second.direction[0]), float(second.direction[1])
-    sine = px * qy - py * qx
-    angle = math.atan2(sine, px * qx + py * qy) % (2.0 * math.pi)
-    mx, my = ax + 0.5 * ex, ay + 0.5 * ey
-    if angle >= math.pi - _ROUND_OFF:
-        height = length * _FAR_APEX
-        return np.array([mx + nx * height, my + ny * height]), height
-    limit = 0.5 * length * math.tan(0.5 * angle)
-    if abs(sine) > _ROUND_OFF:
-        hp, hq = first.support, second.support
-        x = (hp * qy - py * hq) / sine  # Cramer's rule on [p; q] y = [h_p; h_q]
-        y = (px * hq - hp * qx) / sine
-        height = nx * (x - ax) + ny * (y - ay)
-        if -_ROUND_OFF * length <= height <= limit * (1.0 + _ROUND_OFF) + _ROUND_OFF * length:
-            return np.array([x, y]), height
-    return np.array([mx + nx * limit, my + ny * limit]), limit
+    x, y, height = _apex_coordinates(first, second)
+    return np.array([x, y]), height
 
 
-def _triangle_area(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> float:
-    return 0.5 * abs(float((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])))
+def _triangle_area(ax: float, ay: float, bx: float, by: float, cx: float, cy: float) -> float:
+    """Area of the triangle of vertices (ax, ay), (bx, by), (cx, cy)."""
+    return 0.5 * abs((bx - ax) * (cy - ay) - (by - ay) * (cx - ax))
 
 
 class _RayRefinement(Generic[_Answer]):
@@ -107,22 +143,27 @@ class _RayRefinement(Generic[_Answer]):
         self.gaps: list[float] = []  # [unit of y, squared] gap triangle beyond each edge
         self.inner_area = 0.0  # [unit of y, squared]
         self.extent = _SMALLEST_EXTENT  # [unit of y]
-        self._low = np.zeros(2)
-        self._high = np.zeros(2)
+        self._low = (0.0, 0.0)  # [unit of y] lowest x and y of the inner polygon's vertices
+        self._high = (0.0, 0.0)  # [unit of y] highest ones
 
     def start(self) -> _Answer | None:
         """Shoot the three start directions; the shot's answer if one is not a point."""
         for angle in _START_ANGLES:
-            outcome = self._shoot(np.array([np.cos(angle), np.sin(angle)]))
+            outcome = self._shoot(np.array([math.cos(angle), math.sin(angle)]))
             if not isinstance(outcome, _Shot):
                 return outcome
             self.shots.append(outcome)
-        points = np.array([shot.point for shot in self.shots])
-        self._low, self._high = points.min(axis=0), points.max(axis=0)
-        self.inner_area = _triangle_area(*points)
-        self.extent = max(float(np.max(self._high - self._low)), _SMALLEST_EXTENT)
+        first, second, third = self.shots
+        xs, ys = (first.x, second.x, third.x), (first.y, second.y, third.y)
+        self._low, self._high = (min(xs), min(ys)), (max(xs), max(ys))
+        self.inner_area = _triangle_area(first.x, first.y, second.x, second.y, third.x, third.y)
+        self._update_extent()
         self.gaps = [self._gap(index) for index in range(len(self.shots))]
         return None
+
+    def _update_extent(self) -> None:
+        width, height = self._high[0] - self._low[0], self._high[1] - self._low[1]
+        self.extent = max(width, height, _SMALLEST_EXTENT)
 
     def _gap(self, index: int) -> float:
         shots = self.shots
@@ -130,14 +171,14 @@ class _RayRefinement(Generic[_Answer]):
         if shot.closed:
             return 0.0
         threshold = self._edge_tolerance * self.extent
-        if float(np.linalg.norm(following.point - shot.point)) <= threshold:
+        if math.hypot(following.x - shot.x, following.y - shot.y) <= threshold:
             shot.closed = True
             return 0.0
-        apex, height = _apex(shot, following)
+        apex_x, apex_y, height = _apex_coordinates(shot, following)
         if height <= threshold:
             shot.closed = True
             return 0.0
-        return _triangle_area(shot.point, apex, following.point)
+        return _triangle_area(shot.x, shot.y, apex_x, apex_y, following.x, following.y)
 
     def refine(self, converged: Callable[[], bool]) -> _Answer | None:
         """Shoot the largest gap until every edge is closed or ``converged()``.
@@ -150,32 +191,41 @@ class _RayRefinement(Generic[_Answer]):
         """
         shots, gaps = self.shots, self.gaps
         while True:
-            open_edges = [index for index, shot in enumerate(shots) if not shot.closed]
-            if not open_edges or converged():
+            # the open edge of largest gap, the first one on ties
+            index, largest = -1, 0.0
+            for edge_index, shot in enumerate(shots):
+                if not shot.closed and (index < 0 or gaps[edge_index] > largest):
+                    index, largest = edge_index, gaps[edge_index]
+            if index < 0 or converged():
                 return None
             if self._shots_taken() >= self._maximum_shots:
                 raise GeometryError(
                     f"the projection needed more than {self._maximum_shots} {self._shot_name}; "
                     "the set is numerically degenerate or area_tolerance is too small"
                 )
-            index = max(open_edges, key=lambda edge_index: (gaps[edge_index], -edge_index))
             shot, following = shots[index], shots[(index + 1) % len(shots)]
-            edge = following.point - shot.point
-            normal = np.array([edge[1], -edge[0]]) / np.linalg.norm(edge)
+            edge_x, edge_y = following.x - shot.x, following.y - shot.y
+            length = math.hypot(edge_x, edge_y)
+            normal_x, normal_y = edge_y / length, -edge_x / length
+            normal = np.array([normal_x, normal_y])
             outcome = self._shoot(normal)
             if not isinstance(outcome, _Shot):
                 return outcome
-            if outcome.support - float(normal @ shot.point) <= self._edge_tolerance * self.extent:
+            beyond = outcome.support - (normal_x * shot.x + normal_y * shot.y)
+            if beyond <= self._edge_tolerance * self.extent:
                 # a flat piece of the boundary: keep its supporting line, at the edge's first vertex
                 shot.closed = True
-                shots.insert(index + 1, _Shot(normal, outcome.support, shot.point, closed=True))
+                flat = _Shot((normal_x, normal_y), outcome.support, (shot.x, shot.y), closed=True)
+                shots.insert(index + 1, flat)
                 gaps[index] = 0.0
                 gaps.insert(index + 1, 0.0)
                 continue
-            self.inner_area += _triangle_area(shot.point, outcome.point, following.point)
-            self._low = np.minimum(self._low, outcome.point)
-            self._high = np.maximum(self._high, outcome.point)
-            self.extent = max(float(np.max(self._high - self._low)), _SMALLEST_EXTENT)
+            self.inner_area += _triangle_area(
+                shot.x, shot.y, outcome.x, outcome.y, following.x, following.y
+            )
+            self._low = (min(self._low[0], outcome.x), min(self._low[1], outcome.y))
+            self._high = (max(self._high[0], outcome.x), max(self._high[1], outcome.y))
+            self._update_extent()
             shots.insert(index + 1, outcome)
             gaps.insert(index + 1, 0.0)
             gaps[index] = self._gap(index)

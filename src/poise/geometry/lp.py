@@ -57,6 +57,8 @@ __all__ = ["LinearProgram", "LinearProgramResult", "LinearProgramStatus"]
 LinearProgramStatus = Literal["optimal", "infeasible", "unbounded"]
 
 _INFINITY: Final[float] = float(highspy.kHighsInf)
+_RUN_ERROR: Final = highspy.HighsStatus.kError
+_OPTIMAL: Final = highspy.HighsModelStatus.kOptimal
 _SIMPLEX_STRATEGIES: Final[dict[str, int]] = {"automatic": 0, "dual": 1, "primal": 4}
 _BANNER_LOCK = threading.Lock()
 _BANNER_PRINTED = False
@@ -66,6 +68,9 @@ _SCHEDULER = threading.local()
 """Per OS thread: ``threads`` to pass HiGHS and the solves ``remaining`` before a check."""
 _DEFAULT_SIZE_LOCK = threading.Lock()
 _DEFAULT_SIZE: int | None = None
+_SPARE_MODELS = threading.local()
+"""Per OS thread: emptied HiGHS models given back by :meth:`LinearProgram.release`."""
+_SPARE_MODEL_COUNT: Final[int] = 4  # spare models kept per thread
 
 
 def _create_silent_highs() -> highspy.Highs:
@@ -95,6 +100,15 @@ def _create_silent_highs() -> highspy.Highs:
     model.setOptionValue("output_flag", False)
     model.setOptionValue("presolve", "off")
     return model
+
+
+def _acquire_model() -> tuple[highspy.Highs, int]:
+    """A silent, empty HiGHS model and its ``threads`` option: a spare one of this thread
+    (:meth:`LinearProgram.release`), else a new one."""
+    spare: list[tuple[highspy.Highs, int]] | None = _SPARE_MODELS.__dict__.get("models")
+    if spare:
+        return spare.pop()
+    return _create_silent_highs(), _DEFAULT_THREADS
 
 
 def _create_probe() -> highspy.Highs:
@@ -192,7 +206,8 @@ def _bounds(values: np.ndarray | float | None, size: int, name: str, default: fl
         return np.full(size, float(array))
     if array.shape != (size,):
         raise ShapeError(f"{name} must have shape ({size},), got {array.shape}; give one per entry")
-    return np.clip(array, -_INFINITY, _INFINITY)
+    # capped at HiGHS's infinity (np.clip costs several times more on small arrays)
+    return np.minimum(np.maximum(array, -_INFINITY), _INFINITY)
 
 
 class LinearProgram:
@@ -210,6 +225,10 @@ class LinearProgram:
             change only bounds.
         iteration_limit: largest number of simplex iterations per solve (None: HiGHS's
             default); reaching it raises :class:`~poise.errors.SolverError`.
+
+    Creating a HiGHS model costs about as much as a warm-started solve of a small
+    program; a program built for one task can :meth:`release` its model, which the
+    next program created on the same thread then reuses, emptied.
     """
 
     def __init__(
@@ -234,22 +253,24 @@ class LinearProgram:
         matrix = np.asarray(A, dtype=float)
         if matrix.ndim != 2 or matrix.shape[1] != n:
             raise ShapeError(f"A must have shape (m, {n}) to match cost, got {matrix.shape}")
-        if not (np.all(np.isfinite(matrix)) and np.all(np.isfinite(cost_array))):
+        if not (np.isfinite(matrix).all() and np.isfinite(cost_array).all()):
             raise ShapeError("cost and A must be finite; remove nan/inf entries")
         m = matrix.shape[0]
         self._n = n
         self._m = m
-        self._model = _create_silent_highs()
-        self._threads = _DEFAULT_THREADS
+        if iteration_limit is not None and int(iteration_limit) < 0:
+            raise GeometryError(f"iteration_limit must be >= 0 or None, got {iteration_limit}")
+        self._columns = np.arange(n, dtype=np.int32)
+        self._limited = iteration_limit is not None
+        self._model, self._threads = _acquire_model()
         self._model.setOptionValue("simplex_strategy", _SIMPLEX_STRATEGIES[simplex])
         if iteration_limit is not None:
-            if int(iteration_limit) < 0:
-                raise GeometryError(f"iteration_limit must be >= 0 or None, got {iteration_limit}")
             self._model.setOptionValue("simplex_iteration_limit", int(iteration_limit))
         self._model.addVars(
             n, _bounds(lower, n, "lower", -_INFINITY), _bounds(upper, n, "upper", _INFINITY)
         )
-        self._model.changeColsCost(n, np.arange(n, dtype=np.int32), cost_array)
+        if np.any(cost_array):  # a new column's cost is 0
+            self._model.changeColsCost(n, self._columns, cost_array)
         if m:
             self._add_rows(matrix, row_lower, row_upper)
 
@@ -301,7 +322,13 @@ class LinearProgram:
         array = np.asarray(cost, dtype=float)
         if array.shape != (self._n,):
             raise ShapeError(f"cost must have shape ({self._n},), got {array.shape}")
-        self._model.changeColsCost(self._n, np.arange(self._n, dtype=np.int32), array)
+        self._model.changeColsCost(self._n, self._columns, array)
+
+    def solve_with_cost(self, cost: np.ndarray) -> LinearProgramResult:
+        """Replace the whole cost vector (shape (n,)) and solve: :meth:`set_cost`, then
+        :meth:`solve`, for loops that change only the cost."""
+        self.set_cost(cost)
+        return self.solve()
 
     def set_variable_bounds(self, index: int, lower: float, upper: float) -> None:
         """Change the bounds of variable ``index``."""
@@ -329,17 +356,18 @@ class LinearProgram:
             SolverError: HiGHS failed (its run status and model status are in the
                 message), e.g. a numerical breakdown or an iteration limit.
         """
+        model = self._model
         run_status = self._run()
-        status = self._model.getModelStatus()
-        if run_status == highspy.HighsStatus.kError:
+        status = model.getModelStatus()
+        if run_status == _RUN_ERROR:
             raise SolverError(
                 f"HiGHS failed: run status {run_status}, model status "
-                f"{self._model.modelStatusToString(status)}; check the program's scaling"
+                f"{model.modelStatusToString(status)}; check the program's scaling"
             )
-        if status == highspy.HighsModelStatus.kOptimal:
-            x = np.array(self._model.getSolution().col_value, dtype=float)
+        if status == _OPTIMAL:
+            x = np.array(model.getSolution().col_value, dtype=float)
             x.setflags(write=False)
-            return LinearProgramResult("optimal", x, float(self._model.getObjectiveValue()))
+            return LinearProgramResult("optimal", x, float(model.getObjectiveValue()))
         if status == highspy.HighsModelStatus.kInfeasible:
             return LinearProgramResult("infeasible", None, float("inf"))
         if status == highspy.HighsModelStatus.kUnbounded:
@@ -351,6 +379,21 @@ class LinearProgram:
             f"(run status {run_status}); expected optimal, infeasible or unbounded"
         )
 
+    def release(self) -> None:
+        """Give the HiGHS model back, emptied, for the next program created on this thread.
+
+        The program can no longer be used. A program with an ``iteration_limit`` keeps
+        its model (the option would outlive it).
+        """
+        model = self._model
+        del self._model
+        if self._limited:
+            return
+        spare: list[tuple[highspy.Highs, int]] = _SPARE_MODELS.__dict__.setdefault("models", [])
+        if len(spare) < _SPARE_MODEL_COUNT:
+            model.clearModel()
+            spare.append((model, self._threads))
+
     def _set_threads(self, threads: int) -> None:
         if threads != self._threads:
             self._model.setOptionValue("threads", threads)
@@ -360,7 +403,7 @@ class LinearProgram:
         """``run()`` with the calling thread's scheduler size; again with 0 if refused."""
         self._set_threads(_scheduler_threads())
         run_status = self._model.run()
-        if self._threads != _DEFAULT_THREADS and run_status == highspy.HighsStatus.kError:
+        if run_status == _RUN_ERROR and self._threads != _DEFAULT_THREADS:
             _forget_scheduler_threads()  # the scheduler changed under us
             self._set_threads(_DEFAULT_THREADS)
             run_status = self._model.run()

@@ -136,7 +136,14 @@ def _drop_flat_vertices(points: list[list[float]], hull: list[int], tolerance: f
             between = (between + 1) % count
         return worst
 
-    deviations = [deviation(position) for position in range(count)]
+    deviations = [
+        _segment_distance(
+            points, hull[position], hull[previous[position]], hull[following[position]]
+        )
+        for position in range(count)
+    ]  # nothing removed yet: each vertex's own distance to its neighbours' segment
+    if min(deviations) > tolerance:
+        return hull
     remaining = count
     while remaining > 2:
         position = min((p for p in range(count) if kept[p]), key=lambda p: (deviations[p], p))
@@ -167,11 +174,19 @@ def convex_hull(points: np.ndarray) -> np.ndarray:
     tolerance (the segment's two ends), ``k >= 3`` otherwise.
     """
     array = _as_points(points, "points")
-    extent = float(np.max(array.max(axis=0) - array.min(axis=0)))
+    coordinates = array.tolist()
+    if len(coordinates) <= _SMALL_POLYGON:
+        # plain Python below NumPy's per-call cost: the same extent and the same order
+        # (by x, then y, then index)
+        xs = [x for x, _ in coordinates]
+        ys = [y for _, y in coordinates]
+        extent = max(max(xs) - min(xs), max(ys) - min(ys))
+        ordered = sorted(range(len(coordinates)), key=coordinates.__getitem__)
+    else:
+        extent = float(np.max(array.max(axis=0) - array.min(axis=0)))
+        ordered = np.lexsort((array[:, 1], array[:, 0])).tolist()
     if extent == 0.0:
         return array[:1].copy()
-    coordinates = array.tolist()
-    ordered = np.lexsort((array[:, 1], array[:, 0])).tolist()
     lower = _chain(coordinates, ordered)
     upper = _chain(coordinates, reversed(ordered))
     hull = _drop_flat_vertices(coordinates, lower[:-1] + upper[:-1], HULL_TOLERANCE * extent)

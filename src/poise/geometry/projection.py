@@ -45,7 +45,7 @@ from typing import Final, Literal
 import numpy as np
 
 from poise.errors import GeometryError, ShapeError
-from poise.geometry._ray_refinement import _apex, _RayRefinement, _Shot
+from poise.geometry._ray_refinement import _apex_coordinates, _RayRefinement, _Shot
 from poise.geometry.lp import LinearProgram
 from poise.geometry.polygon import area, convex_hull
 
@@ -124,7 +124,7 @@ def _matrix(value: np.ndarray | None, name: str, columns: int | None) -> np.ndar
     if array.ndim != 2 or (columns is not None and array.shape[1] != columns):
         expected = "(m, n)" if columns is None else f"(m, {columns})"
         raise ShapeError(f"{name} must have shape {expected}, got {array.shape}")
-    if not np.all(np.isfinite(array)):
+    if not np.isfinite(array).all():
         raise GeometryError(f"{name} must be finite, got nan or inf entries")
     return array
 
@@ -136,6 +136,13 @@ def _vector(value: np.ndarray | None, name: str, size: int) -> np.ndarray:
     if array.shape != (size,):
         raise ShapeError(f"{name} must have shape ({size},), got {array.shape}")
     return array
+
+
+def _stack(blocks: list[np.ndarray]) -> np.ndarray | None:
+    """The row bounds of the blocks one after the other (None when there are none)."""
+    if not blocks:
+        return None
+    return blocks[0] if len(blocks) == 1 else np.concatenate(blocks)
 
 
 def project_polytope(
@@ -186,12 +193,11 @@ def project_polytope(
         blocks.append(inequality)
         row_lower.append(np.full(right.shape, -np.inf))
         row_upper.append(right)
-    A = np.vstack(blocks) if blocks else np.zeros((0, n))
     program = LinearProgram(
         np.zeros(n),
-        A,
-        np.concatenate(row_lower) if row_lower else None,
-        np.concatenate(row_upper) if row_upper else None,
+        np.concatenate(blocks) if blocks else np.zeros((0, n)),
+        _stack(row_lower),
+        _stack(row_upper),
         lower,
         upper,
         simplex="primal",
@@ -199,17 +205,22 @@ def project_polytope(
     empty = np.zeros((0, 2))
     count = 0
 
+    negated = -projection  # a shot in direction c minimizes (−cᵀE) x
+    offset_x, offset_y = offset.tolist()
+
     def shoot(direction: np.ndarray) -> _Shot | ProjectionResult:
         nonlocal count
-        program.set_cost(-(direction @ projection))
-        result = program.solve()
+        result = program.solve_with_cost(direction @ negated)
         count += 1
-        if result.status == "infeasible":
-            return ProjectionResult("empty", empty, empty, count, False)
-        if result.status == "unbounded" or result.x is None:
+        if result.x is None:
+            if result.status == "infeasible":
+                return ProjectionResult("empty", empty, empty, count, False)
             return ProjectionResult("unbounded", empty, empty, count, False, direction.copy())
-        point = projection @ result.x + offset
-        return _Shot(direction, float(direction @ point), point)
+        x, y = (projection @ result.x).tolist()
+        x += offset_x
+        y += offset_y
+        direction_x, direction_y = direction.tolist()
+        return _Shot((direction_x, direction_y), direction_x * x + direction_y * y, (x, y))
 
     refinement: _RayRefinement[ProjectionResult] = _RayRefinement(
         shoot,
@@ -226,13 +237,15 @@ def project_polytope(
                 and sum(refinement.gaps) <= area_tolerance * refinement.inner_area
             )
         )
+    program.release()
     if stopped is not None:
         return stopped
     shots = refinement.shots
-    vertices = [shot.point for shot in shots]
+    # a flat edge's shot repeats the point before it: the hull is the same without it
+    vertices = list(dict.fromkeys((shot.x, shot.y) for shot in shots))
     inner = convex_hull(np.array(vertices))
     outer_points = [
-        _apex(shot, shots[(index + 1) % len(shots)])[0]
+        _apex_coordinates(shot, shots[(index + 1) % len(shots)])[:2]
         for index, shot in enumerate(shots)
         if not shot.closed
     ]
