@@ -112,6 +112,11 @@ def test_divergent_or_bad_input_raises_simulation_error(humanoid):
     velocity[10] = 1e3
     with pytest.raises(SimulationError, match=r"diverged at t = 0.0000 s: velocity coordinate 10"):
         simulate(controller, humanoid.configuration, velocity, duration=0.1)
+    for field, index, value in (("v", 3, np.nan), ("v", 20, -np.inf), ("q", 12, np.inf)):
+        q, v = humanoid.configuration.copy(), np.zeros(humanoid.model.nv)
+        (q if field == "q" else v)[index] = value
+        with pytest.raises(SimulationError, match=r"diverged at t = 0.0000 s: non-finite"):
+            simulate(controller, q, v, duration=0.1)
     with pytest.raises(SimulationError, match="time_step must be in"):
         simulate(controller, humanoid.configuration, duration=0.1, time_step=0.5)
     with pytest.raises(SimulationError, match="engine must be one of"):

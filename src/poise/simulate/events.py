@@ -19,6 +19,7 @@ the thresholds below (named, with their units):
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Final, Literal
@@ -89,7 +90,7 @@ class EventDetector:
             self._loaded[name] = loaded
         for name, position in contact_positions.items():
             anchor = self._anchors.setdefault(name, np.array(position, dtype=float))
-            slip = float(np.linalg.norm(np.asarray(position) - anchor))
+            slip = math.dist(position, anchor)  # [m]
             self.max_slip = max(self.max_slip, slip)
             if slip > SLIP_TOLERANCE and name not in self._slipped:
                 self._slipped.add(name)

@@ -139,9 +139,10 @@ def _check_time_step(time_step: float, duration: float) -> None:
 
 
 def _check_state(q: np.ndarray, v: np.ndarray, time: float) -> None:
-    if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+    # A nan or an inf anywhere makes these reductions nan or inf (max propagates nan).
+    fastest = float(np.abs(v).max())
+    if not (math.isfinite(fastest) and math.isfinite(float(np.abs(q).sum()))):
         raise SimulationError(f"simulation diverged at t = {time:.4f} s: non-finite state")
-    fastest = float(np.max(np.abs(v)))
     if fastest > MAX_SPEED:
         index = int(np.argmax(np.abs(v)))
         raise SimulationError(
