@@ -28,7 +28,7 @@ def as_vector(name: str, value: Any, size: int = 3) -> np.ndarray:
         raise ShapeError(
             f"{name} must have shape ({size},), got {array.shape}; pass {size} coordinates"
         )
-    if not np.all(np.isfinite(array)):
+    if not np.isfinite(array).all():
         raise ContactError(f"{name} must be finite, got {array.tolist()}; remove NaN or inf")
     return array
 
@@ -46,7 +46,7 @@ def as_matrix(name: str, value: Any, columns: int) -> np.ndarray:
         raise ShapeError(
             f"{name} must have shape (k, {columns}), got {array.shape}; pass one row per point"
         )
-    if not np.all(np.isfinite(array)):
+    if not np.isfinite(array).all():
         raise ContactError(f"{name} must be finite; remove NaN or inf from its rows")
     return array
 
