@@ -37,12 +37,7 @@ CASES = [
 ]
 STEPS, STRIDE = 24, 25
 TIME_STEP = 1e-3  # [s]
-# DAQP's path was later changed to the QP's least-distance form, the same problem
-# factored by LAPACK instead of DAQP: its numbers moved by rounding, carried along the
-# 600 replayed steps, up to 2e-8 absolute and 3e-9 relative (the strict cascade); a
-# change to the controller itself moves them far more.
-TOLERANCE = 1e-7  # [m/s², N·m, N]
-RELATIVE_TOLERANCE = 1e-8  # [-]
+TOLERANCE = 1e-9  # [m/s², N·m, N]
 
 
 @pytest.fixture(scope="module")
@@ -97,12 +92,8 @@ def test_replayed_reach_gives_the_recorded_steps(mannequin, index):
         if step % STRIDE == STRIDE - 1:
             sample = step // STRIDE
             assert result.time == expected["time"][sample]
-            np.testing.assert_allclose(
-                q, expected["q"][sample], rtol=RELATIVE_TOLERANCE, atol=TOLERANCE
-            )
-            np.testing.assert_allclose(
-                v, expected["v"][sample], rtol=RELATIVE_TOLERANCE, atol=TOLERANCE
-            )
+            np.testing.assert_allclose(q, expected["q"][sample], rtol=0.0, atol=TOLERANCE)
+            np.testing.assert_allclose(v, expected["v"][sample], rtol=0.0, atol=TOLERANCE)
             wrenches = np.concatenate(
                 [result.contact_wrenches[name] for name in sorted(result.contact_wrenches)]
             )
@@ -112,11 +103,7 @@ def test_replayed_reach_gives_the_recorded_steps(mannequin, index):
                 ("wrenches", wrenches),
             ):
                 np.testing.assert_allclose(
-                    value,
-                    outputs[key][sample],
-                    rtol=RELATIVE_TOLERANCE,
-                    atol=TOLERANCE,
-                    err_msg=key,
+                    value, outputs[key][sample], rtol=0.0, atol=TOLERANCE, err_msg=key
                 )
         v = v + TIME_STEP * result.acceleration
         q = pin.integrate(model, q, TIME_STEP * v)

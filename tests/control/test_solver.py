@@ -114,7 +114,7 @@ def _reference_solution(H, g, A, b, C, l, u):
     return reference.x
 
 
-def test_daqp_drops_dependent_equalities_and_keeps_their_solution():
+def test_dependent_equalities_keep_the_solution():
     """A repeated equality row and a sum of two rows (consistent): same x as without them."""
     H, g, A, b, C, l, u = _random_qp()
     dependent_A = np.vstack([A, A[0], A[0] + 2.0 * A[1]])
@@ -154,8 +154,8 @@ def test_daqp_bound_rows_give_the_same_solution_as_general_rows():
     np.testing.assert_allclose(solution.x, expected, atol=1e-5)
 
 
-def test_daqp_semidefinite_hessian_falls_back_to_daqp_on_h():
-    """H without a Cholesky factor (a zero eigenvalue) still gets DAQP's own answer."""
+def test_daqp_solves_a_semidefinite_hessian():
+    """H with a zero eigenvalue (no Cholesky factor): DAQP's regularisation still answers."""
     H = np.diag([1.0, 1.0, 0.0])
     g = np.array([-1.0, 0.0, 1.0])
     C, l, u = np.array([[0.0, 0.0, -1.0]]), np.array([-1e20]), np.array([0.0])  # x₂ ≥ 0
@@ -191,8 +191,8 @@ def _kkt_violation(H, g, A, b, C, l, u, x, active_tolerance=1e-7):
 
 @settings(max_examples=40, deadline=None)
 @given(seed=st.integers(0, 2**31 - 1))
-def test_daqp_least_distance_form_solves_random_qps_exactly(seed):
-    """For any strictly convex feasible QP, DAQP's least-distance path returns a KKT point.
+def test_daqp_solves_random_qps_exactly(seed):
+    """For any strictly convex feasible QP, DAQP returns a KKT point.
 
     Its x is feasible, stationary on its active set with multipliers of the right
     sign (an optimality certificate independent of the solver), and no worse than
