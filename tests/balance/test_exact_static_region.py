@@ -14,8 +14,9 @@ from poise.balance.exact_static_region import (
 from poise.balance.static_balance import EXACT_DISTANCE_TOLERANCE
 from poise.balance.static_region import EXACT_BRACKET_EDGES, compute_static_com_region
 from poise.contact import Contact, Stance
-from poise.errors import SolverError
-from poise.geometry.polygon import area, signed_distance
+from poise.conventions import STANDARD_GRAVITY
+from poise.errors import ShapeError, SolverError
+from poise.geometry.polygon import area, convex_hull, signed_distance
 
 VERTEX_TOLERANCE = 1e-7  # [m] a shot point lies on the boundary to this (MEMBERSHIP_TOLERANCE)
 CONTAINMENT_TOLERANCE = 1e-7  # [m] a vertex may lie this far outside the containing polygon
@@ -155,3 +156,79 @@ def test_a_stalled_feasibility_program_falls_back_on_the_distance(monkeypatch) -
     outside = outer_midpoint + 9e-8 * outer_normal
     assert balance.is_statically_balanced(stance, 70.0, [*inside, 1.0], friction="exact")
     assert not balance.is_statically_balanced(stance, 70.0, [*outside, 1.0], friction="exact")
+
+
+TRIANGLE = np.array([[0.0, 0.0], [0.5, 0.0], [0.1, 0.4]])  # [m] three floor contacts
+BOUNDED_WEIGHT = 700.0  # [N]
+LOAD_SHARE = 0.6  # largest normal force of each contact / weight [-]
+
+
+def _bounded_triangle() -> Stance:
+    return Stance(
+        [
+            Contact.point([x, y, 0.0], [0, 0, 1], 0.7, max_normal_force=LOAD_SHARE * BOUNDED_WEIGHT)
+            for x, y in TRIANGLE
+        ]
+    )
+
+
+def _capped_triangle() -> np.ndarray:
+    """The CoM positions the bounded triangle holds, worked by hand (counter-clockwise).
+
+    On flat ground the forces that hold the weight are vertical, so the CoM is Σλᵢpᵢ with
+    λ on the simplex and λᵢ ≤ u = LOAD_SHARE. For u ≥ 1/2 that set is the hexagon of
+    the points with one λᵢ = u, another 1 − u and the third 0.
+    """
+    u = LOAD_SHARE
+    points = []
+    for i in range(3):
+        for j in range(3):
+            if i != j:
+                weights = np.zeros(3)
+                weights[i], weights[j] = u, 1.0 - u
+                points.append(weights @ TRIANGLE)
+    return convex_hull(np.array(points))
+
+
+def test_distance_with_normal_force_bounds_is_the_distance_to_the_capped_triangle() -> None:
+    """With the weight given, the bounds stay in: the distance to the hexagon worked by hand."""
+    stance = _bounded_triangle()
+    hexagon = _capped_triangle()
+    probes = [TRIANGLE.mean(axis=0), *TRIANGLE, [0.6, 0.3], [-0.2, -0.1], [0.25, -0.05]]
+    for probe in probes:
+        expected = max(-signed_distance(hexagon, np.asarray(probe)), 0.0)
+        distance = compute_exact_com_distance(stance, probe, BOUNDED_WEIGHT)
+        assert distance == pytest.approx(expected, abs=1e-7), probe
+    # without the weight the bounds are left out: a corner of the triangle is held
+    assert compute_exact_com_distance(stance, TRIANGLE[0]) <= 1e-7
+    # ten times heavier, the three bounds together cannot hold it: infinitely far
+    assert compute_exact_com_distance(stance, TRIANGLE[0], 10 * BOUNDED_WEIGHT) == np.inf
+    with pytest.raises(ShapeError, match="weight must be a positive"):
+        compute_exact_com_distance(stance, TRIANGLE[0], -1.0)
+    # the feasibility program says the same on either side of the hexagon
+    mass = BOUNDED_WEIGHT / STANDARD_GRAVITY
+    for probe in probes:
+        depth = signed_distance(hexagon, np.asarray(probe))
+        assert abs(depth) > 1e-6, probe  # every probe is clearly on one side
+        held = balance.is_statically_balanced(stance, mass, [*probe, 1.0], friction="exact")
+        assert held == (depth > 0.0), probe
+
+
+def test_a_stalled_program_with_force_bounds_falls_back_on_the_bounded_distance(
+    monkeypatch,  # type: ignore[no-untyped-def]
+) -> None:
+    """Bounded contacts: the fallback keeps the bounds at the body's weight (not a raise)."""
+    stance = _bounded_triangle()
+
+    def stall(*arguments: object, **keywords: object) -> None:
+        raise SolverError("Clarabel returned status NumericalError")
+
+    monkeypatch.setattr(ExactForceProgram, "solve", stall)
+    mass = BOUNDED_WEIGHT / STANDARD_GRAVITY
+    centre = TRIANGLE.mean(axis=0)
+    assert balance.is_statically_balanced(stance, mass, [*centre, 1.0], friction="exact")
+    # a corner needs its contact to carry the whole weight, more than its bound
+    corner = TRIANGLE[0] + 0.01 * (centre - TRIANGLE[0])
+    assert not balance.is_statically_balanced(stance, mass, [*corner, 1.0], friction="exact")
+    # a lighter body is held there
+    assert balance.is_statically_balanced(stance, 0.3 * mass, [*corner, 1.0], friction="exact")

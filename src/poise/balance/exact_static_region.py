@@ -72,9 +72,16 @@ def _without_force_bounds(stance: Stance) -> Stance:
     )
 
 
-def _balance_rows(stance: Stance, reference_point: np.ndarray) -> tuple[Any, ...]:
-    """Equality and cone rows over (forces, torsions, z), and the Clarabel cones."""
-    program = build_exact_force_program(_without_force_bounds(stance), reference_point)
+def _balance_rows(
+    stance: Stance, reference_point: np.ndarray, keep_force_bounds: bool = False
+) -> tuple[Any, ...]:
+    """Equality and cone rows over (forces, torsions, z), and the Clarabel cones.
+
+    The stance's normal-force bounds are left out unless ``keep_force_bounds`` (their
+    cone offsets are then in newtons).
+    """
+    kept = stance if keep_force_bounds else _without_force_bounds(stance)
+    program = build_exact_force_program(kept, reference_point)
     extra = np.zeros((6, 2))
     extra[_TORQUE_Y, 0] = 1.0  # τ_y of the contacts = -x (per unit weight)
     extra[_TORQUE_X, 1] = -1.0  # τ_x of the contacts = y
@@ -84,18 +91,29 @@ def _balance_rows(stance: Stance, reference_point: np.ndarray) -> tuple[Any, ...
     return program.variable_count, equality, cone_matrix, cone_offset, list(program.cones)
 
 
-def compute_exact_com_distance(stance: Stance, com_ground: Any) -> float:
+def compute_exact_com_distance(
+    stance: Stance, com_ground: Any, weight: float | None = None
+) -> float:
     r"""Return the distance [m] from ``com_ground`` (2,) to the exact-friction region (0 inside).
 
     One SOCP, :math:`\min r` over the balance set with :math:`\|z - (c - O)\| \le r`,
-    feasible whenever the region is not empty (``inf`` when it is). Normal-force
-    bounds are left out, as for the region.
+    feasible whenever the region is not empty (``inf`` when it is). Without
+    ``weight`` the normal-force bounds are left out, as for the region; with the
+    body's ``weight`` [N] they are kept (per unit weight, :math:`f_{\min}/W \le
+    \sum \ell_z \le f_{\max}/W`): the distance to the set of CoM positions that
+    the bounded contacts can hold at that weight.
     """
     point = np.asarray(com_ground, dtype=float)
     if point.shape != (2,) or not np.all(np.isfinite(point)):
         raise ShapeError(f"com_ground must be a finite point of shape (2,) [m], got {point!r}")
+    if weight is not None and not (math.isfinite(weight) and weight > 0.0):
+        raise ShapeError(f"weight must be a positive finite force [N], got {weight!r}")
     reference_point = np.asarray(stance.compute_contact_points().mean(axis=0))
-    count, equality, cone_matrix, cone_offset, cones = _balance_rows(stance, reference_point)
+    count, equality, cone_matrix, cone_offset, cones = _balance_rows(
+        stance, reference_point, keep_force_bounds=weight is not None
+    )
+    if weight is not None:
+        cone_offset = cone_offset / weight
     total = count + 3  # forces and torsions, z, r
     rows = np.zeros((3, total))
     rows[0, count + 2] = -1.0  # s = (r, z - c)

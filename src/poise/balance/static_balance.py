@@ -137,11 +137,12 @@ def _solve_balance(
         try:
             return program.solve(wrench, force_scale=weight).status == "optimal"
         except SolverError:
-            if has_normal_force_bounds(stance):
-                raise
             # just outside the boundary the feasibility SOCP may stall without a
-            # certificate; the distance SOCP is always feasible
-            return compute_exact_com_distance(stance, point) <= EXACT_DISTANCE_TOLERANCE
+            # certificate; the distance SOCP is feasible whenever the set is not empty
+            # (with normal-force bounds: the set at this weight)
+            bounded_weight = weight if has_normal_force_bounds(stance) else None
+            distance = compute_exact_com_distance(stance, point, bounded_weight)
+            return distance <= EXACT_DISTANCE_TOLERANCE
     equilibrium = build_stance_equilibrium(
         stance, options.get("edges"), options.get("approximation", "inner")
     )
