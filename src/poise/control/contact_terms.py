@@ -23,6 +23,7 @@ the contact layer's H-forms (contact-frame axes) rotated to world axes,
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Final
 
 import numpy as np
@@ -132,11 +133,19 @@ IDENTITY_FORCE_MAPS: Final[dict[int, np.ndarray]] = {3: _EYE3, 6: _EYE6}
 """The shared identity ``force_map`` of a point (3) and of a rectangle (6), by size."""
 _POINT_WRENCH_MAP: Final[np.ndarray] = np.vstack([np.eye(3), np.zeros((3, 3))])
 _POINT_WRENCH_MAP.setflags(write=False)
-# Rows and columns of the three nonzero entries above and below the diagonal of [r]×.
-_SKEW_ROWS: Final[np.ndarray] = np.array([0, 0, 1, 1, 2, 2])
-_SKEW_COLUMNS: Final[np.ndarray] = np.array([1, 2, 0, 2, 0, 1])
-_SKEW_AXES: Final[np.ndarray] = np.array([2, 1, 2, 0, 1, 0])  # the entry is ± r[axis]
-_SKEW_SIGNS: Final[np.ndarray] = np.array([-1.0, 1.0, 1.0, -1.0, -1.0, 1.0])
+
+
+# [r]× = Σ_a r_a [e_a]×, so row a of this map is [e_a]× flattened row by row.
+_SKEW_MAP: Final[np.ndarray] = np.stack([pin.skew(axis).ravel() for axis in np.eye(3)])
+_SKEW_MAP.setflags(write=False)
+
+
+@lru_cache(maxsize=16)
+def _tiled_identity(count: int) -> np.ndarray:
+    """Return [I₃ … I₃] (3, 3·count), read-only."""
+    tiled = np.tile(np.eye(3), count)
+    tiled.setflags(write=False)
+    return tiled
 
 
 def compute_contact_terms(
@@ -179,9 +188,8 @@ def compute_contact_terms(
             position,
         )
     if kind == "rectangle":
-        cone = np.empty_like(local)
-        cone[:, :3] = local[:, :3] @ rotation.T
-        cone[:, 3:] = local[:, 3:] @ rotation.T
+        # Both the force and the torque columns turn by R_WCᵀ: one broadcast product.
+        cone = np.matmul(local.reshape(-1, 2, 3), rotation.T).reshape(local.shape)
         normal_row = np.zeros(6)
         normal_row[:3] = normal
         return ContactTerms(
@@ -191,17 +199,14 @@ def compute_contact_terms(
     count = vertices.shape[0]
     size = 3 * count
     levers = vertices @ rotation[:, :2].T  # vertex − C, world axes [m] (k, 3)
-    force_map = np.zeros((6, size))
-    blocks = force_map.reshape(6, count, 3)  # a view: [:, i, :] is vertex i's 6×3 block
-    blocks[0, :, 0] = blocks[1, :, 1] = blocks[2, :, 2] = 1.0
-    blocks[3 + _SKEW_ROWS, :, _SKEW_COLUMNS] = _SKEW_SIGNS[:, None] * levers[:, _SKEW_AXES].T
-    # The local cone is block diagonal, one pyramid per vertex; rotate the pyramid once.
-    pyramid_rows = local.shape[0] // count
-    cone = np.zeros_like(local)
-    diagonal = np.arange(count)
-    cone.reshape(count, pyramid_rows, count, 3)[diagonal, :, diagonal, :] = (
-        local[:pyramid_rows, :3] @ rotation.T
-    )
+    # G = [I … I; [r_1]× … [r_k]×], the skew blocks of all vertices in one product.
+    force_map = np.empty((6, size))
+    force_map[:3] = _tiled_identity(count)
+    skews = (levers @ _SKEW_MAP).reshape(count, 3, 3)  # [vertex, row, column]
+    force_map[3:].reshape(3, count, 3)[:] = skews.transpose(1, 0, 2)
+    # The local cone is block diagonal, one pyramid per vertex: seen as (rows, k, 3), every
+    # vertex block turns by R_WCᵀ in one broadcast product (the zero blocks stay zero).
+    cone = np.matmul(local.reshape(-1, count, 3), rotation.T).reshape(local.shape)
     normal_row = np.empty(size)
     normal_row.reshape(count, 3)[:] = normal
     return ContactTerms(
