@@ -11,7 +11,7 @@ PLACO_VENV := .venv-placo
 PLACO_LOG := .venv-placo.log
 PYTEST_WORKERS ?= 2
 
-.PHONY: install demo test lint bench clean browser placo-venv
+.PHONY: install demo test lint bench profile-step clean browser placo-venv
 
 # The report's browser test drives Debian's Chromium through its driver; install
 # both where missing (CI runs as root). No browser is downloaded by the tests.
@@ -65,6 +65,10 @@ placo-venv:
 
 bench: $(BENCH_STAMP) placo-venv
 	$(BIN)/python bench/run.py
+
+# Instructions of one control step per library, under valgrind (about 2 min).
+profile-step: $(STAMP)
+	$(BIN)/python bench/profile_step.py
 
 clean:
 	rm -rf $(VENV) $(PLACO_VENV) $(PLACO_LOG) out build src/*.egg-info
