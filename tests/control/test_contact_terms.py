@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
+from humanoid_model import Humanoid
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from humanoid_model import Humanoid
 
 from poise.contact.contact import Contact
 from poise.contact.friction import compute_friction_pyramid
