@@ -47,9 +47,16 @@ _GRAVITY: Final[np.ndarray] = np.asarray(GRAVITY)
 
 
 def _vector(value: Any, name: str, size: int) -> np.ndarray:
-    array = np.asarray(value, dtype=float)
-    if array.shape != (size,) or not np.all(np.isfinite(array)):
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ShapeError(f"{name} must be {size} finite numbers, got {value!r}") from None
+    if array.shape != (size,):
         raise ShapeError(f"{name} must be {size} finite numbers, got shape {array.shape}")
+    if not np.all(np.isfinite(array)):
+        raise ShapeError(
+            f"{name} must be {size} finite numbers, got {array.tolist()}; remove NaN or inf"
+        )
     return array
 
 
@@ -141,9 +148,12 @@ def analyze(
         if mass is None or com is None:
             raise ShapeError(
                 "mass and com must be given for a point-mass body (or pass mannequin and "
-                "configuration); got mass={mass!r}, com={com!r}"
+                f"configuration); got mass={mass!r}, com={com!r}"
             )
-        body_mass = float(mass)
+        try:
+            body_mass = float(mass)
+        except (TypeError, ValueError):
+            raise ShapeError(f"mass must be a positive number of kg, got {mass!r}") from None
         if not np.isfinite(body_mass) or body_mass <= 0.0:
             raise ShapeError(f"mass must be a positive number of kg, got {mass!r}")
         com_array = _vector(com, "com", 3)
@@ -182,6 +192,12 @@ def analyze(
     if com_speed is not None and base.shape[0] >= 1:
         lowest = float(stance.compute_contact_points()[:, 2].min())
         length = leg_length if leg_length is not None else float(com_array[2] - lowest)
+        if leg_length is None and not length > 0.0:
+            raise ModelError(
+                f"leg_length defaults to the CoM height above the lowest contact point, but the "
+                f"CoM (z = {com_array[2]} m) is not above it (z = {lowest} m); pass leg_length "
+                "in metres, or check the CoM and the contact positions"
+            )
         extrapolated = xcom(com_array, com_speed, length)
         fields["xcom"] = extrapolated
         fields["margin_of_stability"] = margin_of_stability(extrapolated, base)

@@ -70,6 +70,8 @@ def _points(value: Any, name: str, dimension: int) -> tuple[tuple[float, ...], .
     if value is None:
         return None
     array = np.asarray(value, dtype=float)
+    if array.size == 0:
+        return ()  # an empty region (no balanced CoM position) is an answer, not an error
     if array.ndim != 2 or array.shape[1] != dimension:
         raise ShapeError(f"{name} must have shape (k, {dimension}), got {array.shape}")
     return tuple(tuple(float(item) for item in row) for row in array)

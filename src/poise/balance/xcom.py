@@ -61,7 +61,8 @@ def xcom(com: np.ndarray, com_velocity: np.ndarray, leg_length: float) -> np.nda
         vertical one follows the same formula.
 
     Raises:
-        ShapeError: ``com`` and ``com_velocity`` differ in shape or are not 3-vectors.
+        ShapeError: ``com`` and ``com_velocity`` differ in shape, are not 3-vectors or
+            hold NaN or inf.
         ModelError: ``leg_length`` is not positive.
     """
     position = np.asarray(com, dtype=float)
@@ -71,6 +72,15 @@ def xcom(com: np.ndarray, com_velocity: np.ndarray, leg_length: float) -> np.nda
             "com and com_velocity must both have shape (3,) or (n, 3), got "
             f"{position.shape} and {velocity.shape}; pass world-frame positions and velocities"
         )
+    for name, values in (("com", position), ("com_velocity", velocity)):
+        if not np.all(np.isfinite(values)):
+            rows = values.reshape(-1, 3)
+            first = int(np.flatnonzero(~np.all(np.isfinite(rows), axis=1))[0])
+            where = "" if values.ndim == 1 else f" at row {first}"
+            raise ShapeError(
+                f"{name} must be finite, got {rows[first].tolist()}{where}; remove NaN or inf "
+                "(fill or cut the gaps of the data first)"
+            )
     return position + velocity / pendulum_eigenfrequency(leg_length)
 
 
