@@ -15,7 +15,7 @@ from humanoid_model import build_humanoid
 
 from poise.control.controller import WholeBodyController
 from poise.control.tasks.posture_task import PostureTask
-from poise.errors import DataError, SimulationError
+from poise.errors import DataError, ShapeError, SimulationError
 from poise.simulate.ideal import integrate_ideal
 from poise.simulate.record import load_record
 from poise.simulate.simulator import simulate
@@ -106,7 +106,7 @@ def test_body_let_go_falls_and_the_simulation_stops(humanoid):
 
 
 def test_divergent_or_bad_input_raises_simulation_error(humanoid):
-    """A non-finite or runaway state raises SimulationError with the time; bad steps are named."""
+    """A runaway state raises SimulationError with the time; a non-finite start is named."""
     controller = _standing(humanoid)
     velocity = np.zeros(humanoid.model.nv)
     velocity[10] = 1e3
@@ -115,7 +115,8 @@ def test_divergent_or_bad_input_raises_simulation_error(humanoid):
     for field, index, value in (("v", 3, np.nan), ("v", 20, -np.inf), ("q", 12, np.inf)):
         q, v = humanoid.configuration.copy(), np.zeros(humanoid.model.nv)
         (q if field == "q" else v)[index] = value
-        with pytest.raises(SimulationError, match=r"diverged at t = 0.0000 s: non-finite"):
+        name = "configuration" if field == "q" else "velocity"
+        with pytest.raises(ShapeError, match=rf"{name} must be finite, got .* at index {index}"):
             simulate(controller, q, v, duration=0.1)
     with pytest.raises(SimulationError, match="time_step must be in"):
         simulate(controller, humanoid.configuration, duration=0.1, time_step=0.5)

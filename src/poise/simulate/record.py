@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import csv
 import json
+import zipfile
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -40,6 +41,7 @@ _ARRAYS = (
     "xcom_margin",
 )
 _FORMATS = (".csv", ".json", ".npz")
+_RANKS = {name: 1 if name in ("time", "com_margin", "xcom_margin") else 2 for name in _ARRAYS}
 
 
 def _read_only(array: np.ndarray) -> np.ndarray:
@@ -65,16 +67,32 @@ class TrajectoryRecord:
     xcom_margin: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     def __post_init__(self) -> None:
+        for name in _ARRAYS:
+            try:
+                array = np.asarray(getattr(self, name), dtype=float)
+            except (TypeError, ValueError):
+                raise ShapeError(
+                    f"{name} must be an array of numbers, got {getattr(self, name)!r}"
+                ) from None
+            object.__setattr__(self, name, array)
+        if self.time.ndim != 1:
+            raise ShapeError(f"time must have shape (n,), got {self.time.shape}")
         count = self.time.shape[0]
         if self.xcom_margin.shape == (0,) and count:
             object.__setattr__(self, "xcom_margin", np.full(count, np.nan))
         for name in _ARRAYS:
             array = getattr(self, name)
-            if array.shape[0] != count:
-                raise ShapeError(f"{name} must have {count} rows, got shape {array.shape}")
+            rank = _RANKS[name]
+            if array.ndim != rank or array.shape[0] != count:
+                expected = f"({count},)" if rank == 1 else f"({count}, k)"
+                raise ShapeError(
+                    f"{name} must have shape {expected}, one row per sample of time, got "
+                    f"{array.shape}"
+                )
             object.__setattr__(self, name, _read_only(array))
         wrenches = {}
-        for name, array in self.contact_wrenches.items():
+        for name, value in self.contact_wrenches.items():
+            array = np.asarray(value, dtype=float)
             if array.shape != (count, 6):
                 raise ShapeError(
                     f"contact_wrenches[{name!r}] must have shape ({count}, 6), got {array.shape}"
@@ -110,6 +128,19 @@ class TrajectoryRecord:
             raise DataError(
                 f"path must end in one of {_FORMATS}, got {target.name!r}; pick a format"
             )
+        if not target.parent.is_dir():
+            raise DataError(
+                f"cannot save the record to {str(target)!r}: the folder {str(target.parent)!r} "
+                "does not exist; create it first"
+            )
+        try:
+            return self._write(target, suffix)
+        except OSError as error:
+            raise DataError(
+                f"cannot save the record to {str(target)!r}: {error.strerror or error}"
+            ) from error
+
+    def _write(self, target: Path, suffix: str) -> Path:
         if suffix == ".npz":
             arrays = {name: np.asarray(getattr(self, name)) for name in _ARRAYS}
             for contact, array in self.contact_wrenches.items():
@@ -139,29 +170,77 @@ class TrajectoryRecord:
         return target
 
 
+_REQUIRED = tuple(name for name in _ARRAYS if name != "xcom_margin")
+_Read = tuple[dict[str, np.ndarray], dict[str, np.ndarray], tuple[str, ...]]
+
+
 def load_record(path: str | Path) -> TrajectoryRecord:
-    """Read a record written by :meth:`TrajectoryRecord.save` as NPZ or JSON."""
+    """Read a record written by :meth:`TrajectoryRecord.save` as NPZ or JSON.
+
+    Raises:
+        DataError: the file is missing, not NPZ or JSON, truncated, or lacks a field.
+        ShapeError: its arrays disagree in length.
+    """
     source = Path(path)
     suffix = source.suffix.lower()
-    if suffix == ".npz":
-        with np.load(source) as archive:
-            arrays = {name: archive[name] for name in _ARRAYS if name in archive.files}
-            wrenches = {key.split(":", 1)[1]: archive[key] for key in archive.files if ":" in key}
-            status = tuple(str(value) for value in archive["qp_status"])
-    elif suffix == ".json":
-        payload = json.loads(source.read_text(encoding="utf-8"))
-        arrays = {name: np.array(payload[name], dtype=float) for name in _ARRAYS if name in payload}
-        wrenches = {
-            name: np.array(value, dtype=float).reshape(-1, 6)
-            for name, value in payload["contact_wrenches"].items()
-        }
-        status = tuple(payload["qp_status"])
-    else:
+    if suffix not in (".npz", ".json"):
         raise DataError(
             f"path must end in .npz or .json to be read back, got {source.name!r}; "
             "CSV files are for other tools"
         )
+    if not source.is_file():
+        raise DataError(f"record file {str(source)!r} does not exist; check the path")
+    try:
+        if suffix == ".npz":
+            arrays, wrenches, status = _read_npz(source)
+        else:
+            arrays, wrenches, status = _read_json(source)
+    except DataError:
+        raise
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as error:
+        raise DataError(
+            f"{source.name} is not a readable {suffix[1:].upper()} record ({error}); the file is "
+            "truncated or was not written by TrajectoryRecord.save"
+        ) from None
+    missing = [name for name in _REQUIRED if name not in arrays]
+    if missing:
+        raise DataError(
+            f"{source.name} lacks the fields {missing}; it was not written by TrajectoryRecord.save"
+        )
     return TrajectoryRecord(**arrays, contact_wrenches=wrenches, qp_status=status)
+
+
+def _read_npz(source: Path) -> _Read:
+    with np.load(source, allow_pickle=False) as archive:
+        if "qp_status" not in archive.files:
+            raise DataError(
+                f"{source.name} lacks the field 'qp_status'; it was not written by "
+                "TrajectoryRecord.save"
+            )
+        arrays = {name: archive[name] for name in _ARRAYS if name in archive.files}
+        wrenches = {key.split(":", 1)[1]: archive[key] for key in archive.files if ":" in key}
+        status = tuple(str(value) for value in archive["qp_status"])
+    return arrays, wrenches, status
+
+
+def _read_json(source: Path) -> _Read:
+    payload = json.loads(source.read_text(encoding="utf-8"))
+    if not isinstance(payload, dict):
+        raise DataError(
+            f"{source.name} must hold a JSON object of named fields, got a "
+            f"{type(payload).__name__}; it was not written by TrajectoryRecord.save"
+        )
+    absent = [name for name in ("contact_wrenches", "qp_status") if name not in payload]
+    if absent:
+        raise DataError(
+            f"{source.name} lacks the fields {absent}; it was not written by TrajectoryRecord.save"
+        )
+    arrays = {name: np.array(payload[name], dtype=float) for name in _ARRAYS if name in payload}
+    wrenches = {
+        name: np.array(value, dtype=float).reshape(-1, 6)
+        for name, value in payload["contact_wrenches"].items()
+    }
+    return arrays, wrenches, tuple(str(value) for value in payload["qp_status"])
 
 
 class TrajectoryRecorder:

@@ -21,7 +21,7 @@ import math
 import time as clock
 from collections.abc import Callable, Collection, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Final
+from typing import Final, get_args
 
 import numpy as np
 import pinocchio as pin
@@ -36,19 +36,28 @@ from poise.contact.stance import Stance
 from poise.control.contact_terms import contact_name
 from poise.control.controller import WholeBodyController
 from poise.control.result import ControlStepResult
-from poise.errors import ContactError, GeometryError, SimulationError, SolverError
+from poise.errors import (
+    ContactError,
+    GeometryError,
+    ModelError,
+    ShapeError,
+    SimulationError,
+    SolverError,
+)
 from poise.geometry.polygon import signed_distance
 from poise.simulate.engines.base import Engine, EngineStep
-from poise.simulate.events import Event, EventDetector
-from poise.simulate.ideal import integrate_ideal
+from poise.simulate.events import Event, EventDetector, EventKind
+from poise.simulate.ideal import integrate_ideal_unchecked
 from poise.simulate.record import TrajectoryRecord, TrajectoryRecorder
 
 __all__ = [
     "DEFAULT_RECORD_PERIOD",
     "ENGINES",
+    "EVENT_KINDS",
     "MAXIMUM_TIME_STEP",
     "MAX_SPEED",
     "MINIMUM_TIME_STEP",
+    "NORMALIZATION_TOLERANCE",
     "ExternalWrenches",
     "SimulationResult",
     "SimulationTiming",
@@ -61,6 +70,8 @@ MAX_SPEED: Final[float] = 100.0  # [m/s or rad/s] beyond this a coordinate has d
 MINIMUM_TIME_STEP: Final[float] = 1e-4  # [s]
 MAXIMUM_TIME_STEP: Final[float] = 1e-2  # [s]
 DEFAULT_RECORD_PERIOD: Final[float] = 1e-2  # [s], 100 samples per second
+NORMALIZATION_TOLERANCE: Final[float] = 1e-6  # [-], |‖quaternion‖ − 1| allowed in q at the start
+EVENT_KINDS: Final[tuple[str, ...]] = get_args(EventKind)
 
 ExternalWrenches = Callable[[float, ControlStepResult], Mapping[str, np.ndarray]]
 """``(time [s], control step) -> {frame: (f, τ)}``: wrenches on the body, world axes."""
@@ -136,6 +147,98 @@ def _check_time_step(time_step: float, duration: float) -> None:
         )
     if not (np.isfinite(duration) and duration > 0.0):
         raise SimulationError(f"duration must be a positive number of seconds, got {duration}")
+    if round(duration / time_step) < 1:
+        raise SimulationError(
+            f"duration must hold at least one time step ({time_step} s), got {duration} s; "
+            "lengthen the duration or shorten the time step"
+        )
+
+
+def _check_record_period(record_period: float | None) -> None:
+    if record_period is None:
+        return
+    if not (isinstance(record_period, (int, float)) and math.isfinite(record_period)):
+        raise SimulationError(
+            f"record_period must be a finite number of seconds > 0 or None, got "
+            f"{record_period!r}; use None to record every step"
+        )
+    if record_period <= 0.0:
+        raise SimulationError(
+            f"record_period must be > 0 s, got {record_period}; use None to record every step"
+        )
+
+
+def _check_names(value: Collection[str] | None, name: str, known: Collection[str] | None) -> None:
+    if value is None:
+        return
+    if isinstance(value, str) or not all(isinstance(item, str) for item in value):
+        raise SimulationError(
+            f"{name} must be a collection of names, got {value!r}; pass a tuple such as "
+            f"({value!r},)"
+            if isinstance(value, str)
+            else f"{name} must be a collection of names (str), got {value!r}"
+        )
+    unknown = sorted(set(value) - set(known)) if known is not None else []
+    if unknown:
+        raise SimulationError(f"{name} holds unknown names {unknown}; expected some of {known}")
+
+
+def _check_wrenches(applied: object, model: pin.Model, time: float) -> Mapping[str, np.ndarray]:
+    """Return ``external_wrenches``' answer, checked: frame names of ``model``, finite (6,)."""
+    where = f"external_wrenches({time:.4f} s, step)"
+    if not isinstance(applied, Mapping):
+        raise SimulationError(
+            f"{where} must return a mapping {{frame: (f, τ)}}, got {type(applied).__name__}"
+        )
+    checked: dict[str, np.ndarray] = {}
+    for frame, wrench in applied.items():
+        if not (isinstance(frame, str) and model.existFrame(frame)):
+            raise SimulationError(
+                f"{where} names frame {frame!r}, which the model does not have; use a frame "
+                "name of the model (e.g. a body or a site)"
+            )
+        values = np.asarray(wrench, dtype=float)
+        if values.shape != (6,) or not np.all(np.isfinite(values)):
+            raise SimulationError(
+                f"{where}[{frame!r}] must be a finite wrench (fx, fy, fz, tx, ty, tz) of shape "
+                f"(6,) [N, N·m], got {values.tolist()}"
+            )
+        checked[frame] = values
+    return checked
+
+
+def _check_initial_state(model: pin.Model, q: np.ndarray, v: np.ndarray) -> None:
+    """Raise unless ``(q, ν)`` is a finite, normalised state of ``model`` (checked once)."""
+    if q.shape != (model.nq,):
+        raise ShapeError(
+            f"configuration must have shape ({model.nq},), got {q.shape}; pass q in "
+            "Pinocchio's order (free-flyer position, quaternion x y z w, joints)"
+        )
+    if v.shape != (model.nv,):
+        raise ShapeError(f"velocity must have shape ({model.nv},), got {v.shape}")
+    for name, values in (("configuration", q), ("velocity", v)):
+        bad = np.flatnonzero(~np.isfinite(values))
+        if bad.size:
+            raise ShapeError(
+                f"{name} must be finite, got {values[bad[0]]} at index {int(bad[0])}; "
+                "remove NaN or inf"
+            )
+    if not pin.isNormalized(model, q, NORMALIZATION_TOLERANCE):
+        ends = [
+            (model.names[joint.id], joint.idx_q + joint.nq)
+            for joint in model.joints
+            if joint.nq == joint.nv + 1  # a quaternion last: free flyer (7, 6), spherical (4, 3)
+        ]
+        norms = [
+            f"configuration[{end - 4}:{end}] (joint {joint!r}) has norm "
+            f"{np.linalg.norm(q[end - 4 : end]):.6g}"
+            for joint, end in ends
+            if abs(np.linalg.norm(q[end - 4 : end]) - 1.0) > NORMALIZATION_TOLERANCE
+        ]
+        raise ModelError(
+            f"configuration must hold unit quaternions (x y z w), but {', '.join(norms) or 'it'}"
+            "; normalise it with pinocchio.normalize(model, q)"
+        )
 
 
 def _check_state(q: np.ndarray, v: np.ndarray, time: float) -> None:
@@ -297,6 +400,9 @@ def simulate(
     held, and the events and task errors are checked at the control steps.
     """
     _check_time_step(time_step, duration)
+    _check_record_period(record_period)
+    _check_names(stop_on_events, "stop_on_events", EVENT_KINDS)
+    _check_names(support_contacts, "support_contacts", None)
     control_stride = 1
     if control_period is not None:
         if not (np.isfinite(control_period) and control_period >= time_step):
@@ -316,6 +422,7 @@ def simulate(
     model = controller.model
     q = np.array(configuration, dtype=float)
     v = np.zeros(model.nv) if velocity is None else np.array(velocity, dtype=float)
+    _check_initial_state(model, q, v)
     _check_state(q, v, 0.0)
     data = model.createData()
     steps = round(duration / time_step)
@@ -387,14 +494,18 @@ def simulate(
         if index == steps or stopping or (stop_on_fall and detector.fallen):
             break
         integrated += 1
-        applied = None if external_wrenches is None else external_wrenches(time, result)
+        applied = (
+            None
+            if external_wrenches is None
+            else _check_wrenches(external_wrenches(time, result), model, time)
+        )
         if isinstance(engine, str):
             acceleration = result.acceleration
             if applied:
                 acceleration = acceleration + compute_held_response(
                     model, data, q, controller.active_contacts(), applied
                 )
-            q, v = integrate_ideal(model, q, v, acceleration, time_step)
+            q, v = integrate_ideal_unchecked(model, q, v, acceleration, time_step)
         else:
             engine_step = engine.step(result.torque, time_step, external_wrenches=applied or None)
             q, v = np.array(engine_step.q), np.array(engine_step.v)
