@@ -25,12 +25,19 @@ from selenium.webdriver.common.keys import Keys
 from selenium.webdriver.support.wait import WebDriverWait
 from tests.report.conftest import FRAMES
 
+from poise.model import build_mannequin
+from poise.report.html import write_report
+from poise.report.scene import build_scene
+
 CHROMIUM = "/usr/bin/chromium"
 CHROMEDRIVER = "/usr/bin/chromedriver"
 BACKGROUND = np.array([247, 247, 250])  # the viewer's clear colour (0.97, 0.97, 0.98)
 DRAWN_SHARE = 0.05  # a drawn canvas differs from the background on at least 5 % of its pixels
 MOVED_SHARE = 0.002  # two timeline positions differ on at least 0.2 % of the pixels
 COLOUR_STEP = 8  # [0-255] a pixel differs when one channel differs by more than this
+BORDER_SHARE = 0.03  # the top 3 % of the canvas rows: nothing may be drawn there at first
+CSS_BORDER = 2  # [pixel] the canvas' border in the page's style, and a pixel of blur
+ARMS_UP = 3.1  # [rad] shoulder flexion of arms raised straight overhead
 
 
 @pytest.fixture(scope="module")
@@ -119,6 +126,26 @@ def test_demo_report_plays_the_reaching_motion(
     if target:
         browser.execute_script(f"window.poiseViewer.setFrame({count - 1})")
         browser.save_screenshot(target)
+
+
+def test_the_first_view_shows_a_body_with_raised_arms_whole(
+    browser: webdriver.Chrome, tmp_path: Path
+) -> None:
+    """Hands raised overhead are inside the first view: the canvas' top rows stay background."""
+    mannequin = build_mannequin(1.75, 75.0)
+    raised = mannequin.posture("standing")
+    for joint in ("l_shoulder_flexion", "r_shoulder_flexion"):
+        raised[mannequin.joint(joint).idx_q] = ARMS_UP
+    page = write_report(
+        tmp_path / "raised.html",
+        analyses={"raised arms": {"reason": "a pose"}},
+        scene=build_scene(mannequin, raised),
+    )
+    browser.get(page.resolve().as_uri())
+    assert _errors(browser) == []
+    pixels = _canvas_pixels(browser)[CSS_BORDER:-CSS_BORDER, CSS_BORDER:-CSS_BORDER]
+    top = pixels[: max(1, int(BORDER_SHARE * pixels.shape[0]))]
+    assert _changed_share(top, np.broadcast_to(BACKGROUND, top.shape)) == 0.0
 
 
 def test_the_console_check_sees_a_script_error(browser: webdriver.Chrome, tmp_path: Path) -> None:

@@ -367,9 +367,19 @@
 
   // ------------------------------------------------------------------- scene
   var IDENTITY_ROTATION = [1, 0, 0, 0, 1, 0, 0, 0, 1];
+  var FIELD_OF_VIEW = 0.7; // [rad] vertical
   var MARKER_RADIUS = 0.025; // [m]
   var ARROW_RADIUS = 0.008; // [m]
   var LIFT = 0.002; // [m] ground drawings sit this far above the ground
+
+  // The camera distance at which the sphere of the scene's bounds fills the
+  // narrower of the two fields of view, so that nothing is cut at the border.
+  function fittingDistance(radius, canvas) {
+    var aspect = Math.max(canvas.clientWidth, 1) / Math.max(canvas.clientHeight, 1);
+    var vertical = FIELD_OF_VIEW / 2;
+    var horizontal = Math.atan(Math.tan(vertical) * aspect);
+    return radius / Math.sin(Math.min(vertical, horizontal));
+  }
 
   function Viewer(root, scene) {
     this.scene = scene;
@@ -384,7 +394,7 @@
     this.drawCount = 0;
     this.camera = {
       target: scene.bounds.center.slice(),
-      distance: 2.5 * scene.bounds.radius,
+      distance: fittingDistance(scene.bounds.radius, this.canvas),
       azimuth: 0.6,
       elevation: 0.4
     };
@@ -516,7 +526,7 @@
     var target = camera.target;
     var eye = [target[0] + offset[0], target[1] + offset[1], target[2] + offset[2]];
     var view = lookAt(eye, target, [0, 0, 1]);
-    var projection = perspective(0.7, width / height, 0.01, 100);
+    var projection = perspective(FIELD_OF_VIEW, width / height, 0.01, 100);
     var light = normalize([offset[0] + 0.5 * offset[1], offset[1] - 0.5 * offset[0], offset[2] + 2 * camera.distance]);
     this.renderer.draw(this.items(), projection, view, light);
     var frame = this.scene.frames[this.frame];
