@@ -9,6 +9,10 @@ import pytest
 from poise.contact.contact import Contact
 from poise.control.controller import WholeBodyController
 from poise.control.settings import ControllerSettings
+from poise.control.tasks.frame_orientation_task import FrameOrientationTask
+from poise.control.tasks.frame_pose_task import FramePoseTask
+from poise.control.tasks.frame_position_task import FramePositionTask
+from poise.control.tasks.posture_task import PostureTask
 from poise.errors import ContactError, ModelError, ShapeError, SolverError
 
 
@@ -51,3 +55,48 @@ def test_unknown_settings_are_rejected():
         ControllerSettings(formulation="sparse")  # type: ignore[arg-type]
     with pytest.raises(SolverError, match="priority must be one of"):
         ControllerSettings(priority="lexicographic")  # type: ignore[arg-type]
+
+
+def test_task_naming_a_missing_frame_is_rejected_when_added(humanoid):
+    """A frame task on a frame the model lacks fails at construction, naming the task."""
+    task = FramePositionTask("no_such_frame", np.zeros(3), name="hand")
+    with pytest.raises(ModelError, match=r"task 'hand': frame 'no_such_frame' is not a frame"):
+        WholeBodyController(humanoid.model, [task], humanoid.contacts)
+    controller = WholeBodyController(humanoid.model, [], humanoid.contacts)
+    for task in (
+        FrameOrientationTask("no_such_frame", np.eye(3)),
+        FramePoseTask("no_such_frame", np.zeros(3), np.eye(3)),
+    ):
+        with pytest.raises(ModelError, match="'no_such_frame' is not a frame"):
+            controller.add_task(task)
+    assert controller.tasks == []
+
+
+def test_posture_of_wrong_size_is_rejected_when_added(humanoid):
+    """A posture target that is not a configuration of the model fails at construction."""
+    nq = humanoid.model.nq
+    with pytest.raises(ShapeError, match=rf"target_configuration must have shape \({nq},\)"):
+        WholeBodyController(
+            humanoid.model, [PostureTask(humanoid.configuration[:10])], humanoid.contacts
+        )
+    weights = PostureTask(humanoid.configuration, joint_weights=np.ones(3))
+    with pytest.raises(ShapeError, match="joint_weights must have shape"):
+        WholeBodyController(humanoid.model, [weights], humanoid.contacts)
+
+
+def test_time_and_quaternion_of_a_step_are_checked(humanoid):
+    """A NaN time or a free-flyer quaternion off the unit sphere is named, not solved."""
+    controller = WholeBodyController(
+        humanoid.model, [PostureTask(humanoid.configuration)], humanoid.contacts
+    )
+    velocity = np.zeros(humanoid.model.nv)
+    with pytest.raises(ShapeError, match="time must be a finite number of seconds, got nan"):
+        controller.step(humanoid.configuration, velocity, float("nan"))
+    scaled = humanoid.configuration.copy()
+    scaled[3:7] *= 2.0
+    with pytest.raises(ModelError, match=r"quaternion \(x, y, z, w\), must have norm 1, got 2"):
+        controller.step(scaled, velocity, 0.0)
+    # Within the tolerance (drift of a long integration) the step goes through.
+    drifted = humanoid.configuration.copy()
+    drifted[3:7] *= 1.0 + 1e-9
+    assert controller.step(drifted, velocity, 0.0).status == "solved"

@@ -168,11 +168,12 @@ class WholeBodyController:
     # ------------------------------------------------------------------ tasks
 
     def add_task(self, task: Task) -> None:
-        """Add a task; its name must be new."""
+        """Add a task; its name must be new and what it names must be in the model."""
         if not isinstance(task, Task):
             raise ShapeError(f"task must be a poise.control Task, got {type(task).__name__}")
         if any(other.name == task.name for other in self.tasks):
             raise ShapeError(f"a task named {task.name!r} exists already; give a new name")
+        task.check_model(self.model)
         self.tasks.append(task)
 
     def remove_task(self, name: str) -> None:
@@ -297,6 +298,8 @@ class WholeBodyController:
         self, configuration: np.ndarray, velocity: np.ndarray, time: float = 0.0
     ) -> ControlStepResult:
         """Compute accelerations, torques and contact wrenches at ``(q, ν)`` and ``time`` [s]."""
+        if not math.isfinite(time):
+            raise ShapeError(f"time must be a finite number of seconds, got {time}")
         settings = self.settings
         start = clock.perf_counter()
         state = RobotState(self.model, self.data, configuration, velocity, self._frame_ids)

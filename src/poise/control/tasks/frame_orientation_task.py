@@ -13,7 +13,7 @@ import numpy as np
 import pinocchio as pin
 
 from poise.control.robot_state import RobotState
-from poise.control.tasks.task import Task, TaskEquation, check_mask
+from poise.control.tasks.task import Task, TaskEquation, check_frame, check_mask
 from poise.errors import ShapeError
 
 __all__ = ["FrameOrientationTask", "check_rotation"]
@@ -61,6 +61,10 @@ class FrameOrientationTask(Task):
         self.frame = frame
         self.target_rotation = check_rotation(target_rotation, "target_rotation")
         self.mask = check_mask(mask, 3, "mask")
+
+    def check_model(self, model: pin.Model) -> None:
+        """Raise :class:`~poise.errors.ModelError` if ``frame`` is not a frame of ``model``."""
+        check_frame(model, self.frame, self.name)
 
     def set_target(self, target_rotation: np.ndarray) -> None:
         """Replace the target rotation (3×3, frame → world)."""

@@ -16,7 +16,7 @@ from poise.control.reference import Reference
 from poise.control.robot_state import RobotState
 from poise.control.tasks._reference_input import as_reference
 from poise.control.tasks.frame_orientation_task import check_rotation
-from poise.control.tasks.task import Task, TaskEquation, check_mask
+from poise.control.tasks.task import Task, TaskEquation, check_frame, check_mask
 
 __all__ = ["FramePoseTask"]
 
@@ -48,6 +48,10 @@ class FramePoseTask(Task):
         self.reference = as_reference(reference, 3, "reference")
         self.target_rotation = check_rotation(target_rotation, "target_rotation")
         self.mask = check_mask(mask, 6, "mask")
+
+    def check_model(self, model: pin.Model) -> None:
+        """Raise :class:`~poise.errors.ModelError` if ``frame`` is not a frame of ``model``."""
+        check_frame(model, self.frame, self.name)
 
     def _error(self, state: RobotState, frame_id: int, time: float) -> np.ndarray:
         placement = state.data.oMf[frame_id]

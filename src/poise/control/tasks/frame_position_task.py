@@ -8,11 +8,12 @@ classical-acceleration drift [m/s²]. The ``mask`` selects world axes.
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 
 from poise.control.reference import Reference
 from poise.control.robot_state import RobotState
 from poise.control.tasks._reference_input import as_reference
-from poise.control.tasks.task import Task, TaskEquation, check_mask
+from poise.control.tasks.task import Task, TaskEquation, check_frame, check_mask
 
 __all__ = ["FramePositionTask"]
 
@@ -42,6 +43,10 @@ class FramePositionTask(Task):
         self.frame = frame
         self.reference = as_reference(reference, 3, "reference")
         self.mask = check_mask(mask, 3, "mask")
+
+    def check_model(self, model: pin.Model) -> None:
+        """Raise :class:`~poise.errors.ModelError` if ``frame`` is not a frame of ``model``."""
+        check_frame(model, self.frame, self.name)
 
     def set_reference(self, reference: Reference | np.ndarray) -> None:
         """Replace the reference (a :class:`Reference` or a fixed position [m])."""

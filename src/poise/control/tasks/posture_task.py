@@ -42,6 +42,24 @@ class PostureTask(Task):
         """Replace the reference configuration (shape (nq,))."""
         self.target_configuration = np.array(target_configuration, dtype=float).reshape(-1)
 
+    def check_model(self, model: pin.Model) -> None:
+        """Raise :class:`~poise.errors.ShapeError` if ``q*`` or the weights do not fit ``model``."""
+        if self.target_configuration.shape != (model.nq,):
+            raise ShapeError(
+                f"task {self.name!r}: target_configuration must have shape ({model.nq},), got "
+                f"{self.target_configuration.shape}; pass a full configuration of the model"
+            )
+        if not np.isfinite(self.target_configuration).all():
+            raise ShapeError(
+                f"task {self.name!r}: target_configuration must be finite, got NaN or inf"
+            )
+        actuated = model.nv - FREE_FLYER_VELOCITY_SIZE
+        if self.joint_weights is not None and self.joint_weights.shape != (actuated,):
+            raise ShapeError(
+                f"task {self.name!r}: joint_weights must have shape ({actuated},), one per "
+                f"actuated velocity coordinate, got {self.joint_weights.shape}"
+            )
+
     def _selection_matrix(self, state: RobotState) -> np.ndarray:
         model = state.model
         if self.target_configuration.shape != (model.nq,):

@@ -26,11 +26,12 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 
 import numpy as np
+import pinocchio as pin
 
 from poise.control.robot_state import RobotState
-from poise.errors import ShapeError
+from poise.errors import ModelError, ShapeError
 
-__all__ = ["Task", "TaskEquation", "check_mask"]
+__all__ = ["Task", "TaskEquation", "check_frame", "check_mask"]
 
 
 @dataclass(frozen=True)
@@ -86,6 +87,16 @@ def check_mask(mask: object, size: int, name: str) -> np.ndarray:
     return array
 
 
+def check_frame(model: pin.Model, frame: str, task_name: str) -> None:
+    """Raise :class:`ModelError` naming the task if ``frame`` is not a frame of ``model``."""
+    if not model.existFrame(str(frame)):
+        bodies = [f.name for f in model.frames if f.type == pin.FrameType.BODY][:6]
+        raise ModelError(
+            f"task {task_name!r}: frame {frame!r} is not a frame of the model; "
+            f"use one of the model's frames (e.g. {', '.join(map(repr, bodies))})"
+        )
+
+
 class Task(abc.ABC):
     r"""A least-squares objective on task accelerations with PD feedback.
 
@@ -127,6 +138,14 @@ class Task(abc.ABC):
         self.level = int(level)
         self.stiffness = float(stiffness)  # [1/s²]
         self.damping = float(damping)  # [1/s]
+
+    def check_model(self, model: pin.Model) -> None:
+        """Raise if the task cannot act on ``model`` (a missing frame, a wrong size).
+
+        Called when the task joins a controller, so that a typo fails there and
+        not at the first step; tasks that name nothing of the model accept any.
+        """
+        del model
 
     def compute_desired_acceleration(
         self,
