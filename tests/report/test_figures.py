@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import xml.etree.ElementTree as ElementTree
 from pathlib import Path
 from typing import Any
@@ -22,7 +23,9 @@ from poise.report.figure_time_series import (
 from poise.report.figure_trajectory import plot_ground_trajectories
 from poise.report.figure_wrench_section import plot_wrench_section
 from poise.report.figure_wrench_sets import plot_force_and_moment_sets
+from poise.report.palette import COLORS
 
+VISIBLE_SHARE = 1e-3  # a drawn quantity covers at least 0.1 % of the figure's pixels
 SQUARE = np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])
 
 
@@ -240,3 +243,34 @@ def test_save_figure_rejects_an_unknown_format(tmp_path: Path) -> None:
     """Asking for a JPEG raises DataError naming formats and the accepted ones."""
     with pytest.raises(DataError, match=r"formats must be a non-empty subset of \('png', 'svg'\)"):
         save_figure(create_figure(), tmp_path / "figure", ["jpg"])
+
+
+def _colour_share(figure: Figure, colour: str) -> float:
+    """Share of the figure's pixels within a few levels of ``colour`` (#rrggbb)."""
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png")
+    with Image.open(buffer) as image:
+        pixels = np.asarray(image.convert("RGB"), dtype=int)
+    target = np.array([int(colour[i : i + 2], 16) for i in (1, 3, 5)])
+    return float(np.mean(np.abs(pixels - target).max(axis=-1) <= 8))
+
+
+def test_ground_trajectories_show_a_com_path_that_lies_on_the_zmp_path() -> None:
+    """A body at rest has its CoM and ZMP on one line: both colours stay visible, legend aside."""
+    times = np.linspace(0.0, 1.0, 21)
+    path = np.column_stack([0.2 * times, np.zeros_like(times)])
+    figure = plot_ground_trajectories(times, path, path, [SQUARE * 0.1 + [0.1, 0.2]])
+    figure.axes[0].get_legend().remove()
+    assert _colour_share(figure, COLORS["com"]) > VISIBLE_SHARE
+    assert _colour_share(figure, COLORS["zmp"]) > VISIBLE_SHARE
+
+
+def test_ground_trajectories_label_simultaneous_phase_changes_once() -> None:
+    """Two feet lifting off at one time give one label, not two texts printed over each other."""
+    times = np.linspace(0.0, 1.0, 11)
+    com = np.column_stack([0.1 * times, np.zeros_like(times)])
+    changes = [(0.559, "lift off"), (0.559, "lift off"), (0.8, "touch down")]
+    figure = plot_ground_trajectories(times, com, com, [SQUARE * 0.1], phase_changes=changes)
+    texts = [text.get_text() for text in figure.axes[0].texts]
+    assert texts == ["lift off ×2 (0.56 s)", "touch down (0.80 s)"]
+    assert _artist(figure, "phase_changes").get_xydata().shape == (3, 2)
