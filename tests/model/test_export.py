@@ -247,3 +247,45 @@ def test_mujoco_and_pinocchio_agree_on_mass_matrix_and_bias(
     t_dot_v[0:3] = rotation @ np.cross(omega, v[0:3])
     expected = transform.T @ (data.qfrc_bias + mass_mujoco @ t_dot_v)
     np.testing.assert_allclose(expected, bias_pinocchio, atol=1e-8)
+
+
+def _one_link_urdf(mass: float, inertia: tuple[float, float, float]) -> str:
+    ixx, iyy, izz = inertia
+    return (
+        '<robot name="block"><link name="block"><inertial>'
+        f'<mass value="{mass}"/><inertia ixx="{ixx}" iyy="{iyy}" izz="{izz}" '
+        'ixy="0" ixz="0" iyz="0"/></inertial></link></robot>'
+    )
+
+
+def test_unphysical_inertias_are_rejected(tmp_path: Path) -> None:
+    """A negative mass, a non-PSD inertia or no mass at all is named, not loaded."""
+    path = tmp_path / "block.urdf"
+    path.write_text(_one_link_urdf(2.0, (0.1, 0.1, 0.1)), encoding="utf-8")
+    assert load_urdf(path).mass == pytest.approx(2.0)
+    cases = {
+        (-1.0, (0.1, 0.1, 0.1)): r"body 'block': mass must be ≥ 0 kg, got -1",
+        (2.0, (0.1, -0.1, 0.1)): r"body 'block': rotational inertia must be positive semi",
+        (0.0, (0.0, 0.0, 0.0)): r"model 'block' has no body with a positive mass",
+    }
+    for (mass, inertia), message in cases.items():
+        path.write_text(_one_link_urdf(mass, inertia), encoding="utf-8")
+        with pytest.raises(ModelError, match=message):
+            load_urdf(path)
+
+
+def test_export_and_load_paths_that_are_folders(tmp_path: Path) -> None:
+    """A folder given as a model file, or a file in the way of a folder, is named."""
+    mannequin = build_mannequin(1.7, 70.0)
+    with pytest.raises(ModelError, match=r"URDF path .* is a folder; give a file name"):
+        export_urdf(mannequin, tmp_path)
+    with pytest.raises(ModelError, match=r"MJCF path .* is a folder; give a file name"):
+        export_mjcf(mannequin, tmp_path)
+    blocker = tmp_path / "blocker"
+    blocker.write_text("", encoding="utf-8")
+    with pytest.raises(ModelError, match="cannot create its folder"):
+        export_urdf(mannequin, blocker / "m.urdf")
+    with pytest.raises(ModelError, match=r"URDF path .* is a folder; give the model's file"):
+        load_urdf(tmp_path)
+    with pytest.raises(ModelError, match=r"MJCF path .* is a folder; give the model's file"):
+        load_mjcf(tmp_path)

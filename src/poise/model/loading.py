@@ -10,7 +10,9 @@ caller, by frame name and dimensions.
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any, Final
 
 import numpy as np
@@ -19,10 +21,11 @@ import pinocchio as pin
 from poise.errors import ModelError
 from poise.model.mannequin import ContactSite, Joint, Mannequin, Segment
 
-__all__ = ["SiteSpec", "joint_axis", "mannequin_from_model", "primary_body_frame"]
+__all__ = ["SiteSpec", "export_path", "joint_axis", "mannequin_from_model", "primary_body_frame"]
 
 SiteSpec = ContactSite | Mapping[str, Any]
 MASSLESS: Final[float] = 1e-12  # [kg], a body lighter than this is no segment
+INERTIA_TOLERANCE: Final[float] = 1e-9  # [-], relative to the largest principal moment
 IDENTITY_TOLERANCE: Final[float] = 1e-12  # [m, -], a placement this close to I is the identity
 
 _REVOLUTE_AXES: Final[dict[str, tuple[float, float, float]]] = {
@@ -115,6 +118,50 @@ def _estimate_stature(model: pin.Model) -> float:
     return float(max(heights) - min(heights))
 
 
+def export_path(path: str | os.PathLike[str], kind: str) -> Path:
+    """Return ``path`` as a file to write a ``kind`` model into, its folders created.
+
+    Raises :class:`ModelError` if ``path`` is a folder or a folder on it is a file.
+    """
+    target = Path(path)
+    if target.is_dir():
+        raise ModelError(
+            f"{kind} path {str(target)!r} is a folder; give a file name, e.g. "
+            f"{str(target / ('mannequin.' + kind.lower()))!r}"
+        )
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+    except (FileExistsError, NotADirectoryError) as error:
+        raise ModelError(
+            f"{kind} path {str(target)!r}: cannot create its folder ({error.strerror}); "
+            "a part of the path is a file"
+        ) from error
+    return target
+
+
+def _check_inertia(body: str, inertia: pin.Inertia) -> None:
+    """Raise :class:`ModelError` unless ``body`` has a physical inertia.
+
+    ``body`` is a link, with the links fixed to it merged in.
+
+    Its mass must be finite and ≥ 0 [kg] and its rotational inertia about the CoM
+    symmetric positive semi-definite [kg·m²] (to :data:`INERTIA_TOLERANCE`).
+    """
+    mass = float(inertia.mass)
+    rotational = np.asarray(inertia.inertia, dtype=float)
+    if not (math.isfinite(mass) and np.isfinite(rotational).all()):
+        raise ModelError(f"body {body!r}: mass and inertia must be finite")
+    if mass < 0.0:
+        raise ModelError(f"body {body!r}: mass must be ≥ 0 kg, got {mass:g}; fix the link's mass")
+    moments = np.linalg.eigvalsh(0.5 * (rotational + rotational.T))
+    if moments[0] < -INERTIA_TOLERANCE * max(float(moments[-1]), 1e-12):
+        raise ModelError(
+            f"body {body!r}: rotational inertia must be positive semi-definite, "
+            f"got principal moments {np.round(moments, 9).tolist()} kg·m²; fix the link's "
+            "inertia tensor"
+        )
+
+
 def mannequin_from_model(
     model: pin.Model,
     contact_sites: Mapping[str, SiteSpec] | None = None,
@@ -154,6 +201,7 @@ def mannequin_from_model(
                 )
             )
         inertia = model.inertias[joint_id]
+        _check_inertia(primary_body_frame(model, joint_id) or name, inertia)
         if inertia.mass > MASSLESS:
             frame = primary_body_frame(model, joint_id)
             if frame is None:
@@ -170,6 +218,11 @@ def mannequin_from_model(
                     joint=name,
                 )
             )
+    if not segments:
+        raise ModelError(
+            f"model {model.name!r} has no body with a positive mass; give its links "
+            "<inertial> masses (URDF) or bodies masses (MJCF)"
+        )
     sites = {name: _site(name, spec) for name, spec in (contact_sites or {}).items()}
     return Mannequin(
         model=model,

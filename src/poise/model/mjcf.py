@@ -35,7 +35,13 @@ import pinocchio as pin
 
 from poise.errors import ModelError
 from poise.model.composite_joints import body_joint_names, expand_composite_joints
-from poise.model.loading import SiteSpec, joint_axis, mannequin_from_model, primary_body_frame
+from poise.model.loading import (
+    SiteSpec,
+    export_path,
+    joint_axis,
+    mannequin_from_model,
+    primary_body_frame,
+)
 from poise.model.mannequin import Mannequin
 
 __all__ = ["export_mjcf", "load_mjcf", "mjcf_string", "mujoco_qpos"]
@@ -264,8 +270,7 @@ def mjcf_string(mannequin: Mannequin) -> str:
 
 def export_mjcf(mannequin: Mannequin, path: str | os.PathLike[str]) -> Path:
     """Write ``mannequin`` as MJCF to ``path`` (parent directories created); return the path."""
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
+    target = export_path(path, "MJCF")
     target.write_text(mjcf_string(mannequin), encoding="utf-8")
     return target
 
@@ -285,6 +290,8 @@ def load_mjcf(
     ``shape``, ``half_length``, ``half_width`` [m].
     """
     source = Path(path)
+    if source.is_dir():
+        raise ModelError(f"MJCF path {str(source)!r} is a folder; give the model's file")
     if not source.is_file():
         raise ModelError(f"MJCF file {str(source)!r} does not exist")
     try:

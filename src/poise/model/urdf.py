@@ -22,7 +22,13 @@ import numpy as np
 import pinocchio as pin
 
 from poise.errors import ModelError
-from poise.model.loading import SiteSpec, joint_axis, mannequin_from_model, primary_body_frame
+from poise.model.loading import (
+    SiteSpec,
+    export_path,
+    joint_axis,
+    mannequin_from_model,
+    primary_body_frame,
+)
 from poise.model.mannequin import Mannequin
 from poise.model.shapes import CollisionShape
 
@@ -126,8 +132,7 @@ def urdf_string(mannequin: Mannequin) -> str:
 
 def export_urdf(mannequin: Mannequin, path: str | os.PathLike[str]) -> Path:
     """Write ``mannequin`` as URDF to ``path`` (parent directories created); return the path."""
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
+    target = export_path(path, "URDF")
     target.write_text(urdf_string(mannequin), encoding="utf-8")
     return target
 
@@ -148,6 +153,8 @@ def load_urdf(
     the height spanned by the frames in the neutral configuration.
     """
     source = Path(path)
+    if source.is_dir():
+        raise ModelError(f"URDF path {str(source)!r} is a folder; give the model's file")
     if not source.is_file():
         raise ModelError(f"URDF file {str(source)!r} does not exist")
     try:
