@@ -11,7 +11,7 @@ from contact_reference import contains_all
 from poise import Contact, Stance
 from poise.contact.frame import compute_wrench_rotation
 from poise.contact.kinematics import build_stance_kinematics
-from poise.errors import ContactError
+from poise.errors import ContactError, ShapeError
 
 STEP = 1e-6  # [s] finite-difference step along ν
 
@@ -173,6 +173,19 @@ def test_unattached_contact_unknown_frame_and_fixed_base_raise():
         kinematics.root_wrench_cone()
     with pytest.raises(ContactError, match="contact_wrench_cone needs contacts in world"):
         _attached_stance().contact_wrench_cone()
+
+
+def test_non_finite_state_is_named():
+    """A NaN in q or v is named with its index, not reported as a bad rotation."""
+    model = build_two_link_model()
+    q = pin.neutral(model)
+    q[8] = np.nan
+    with pytest.raises(ShapeError, match="q must be finite, got nan at index 8"):
+        build_stance_kinematics(model, q, _attached_stance())
+    v = np.zeros(model.nv)
+    v[2] = np.inf
+    with pytest.raises(ShapeError, match="v must be finite, got inf at index 2"):
+        build_stance_kinematics(model, pin.neutral(model), _attached_stance(), v)
 
 
 def _planar_gamma(q_chapter: tuple[float, float, float, float], forces: np.ndarray) -> np.ndarray:

@@ -185,6 +185,12 @@ def build_stance_kinematics(
     velocity = np.zeros(body.nv) if v is None else np.array(v, dtype=float)
     if velocity.shape != (body.nv,):
         raise ShapeError(f"v must have shape ({body.nv},), got {velocity.shape}")
+    for name, value in (("q", configuration), ("v", velocity)):
+        if not np.isfinite(value).all():
+            index = int(np.flatnonzero(~np.isfinite(value))[0])
+            raise ShapeError(
+                f"{name} must be finite, got {value[index]} at index {index}; remove NaN or inf"
+            )
     placed, jacobians, drifts, spans = [], [], [], []
     for index, contact in enumerate(stance.contacts):
         if contact.body_frame is None:
