@@ -102,3 +102,22 @@ def test_analysis_report_writes_the_page_and_the_figures(
     assert all(path.is_file() for path in written.values())
     page = written["report"].read_text(encoding="utf-8")
     assert "friction: {model: pyramid, edges: 8, approximation: inner}" in page
+
+
+def test_static_figures_give_the_residual_radius_with_its_unit(
+    standing: tuple[BuiltScenario, Any],
+) -> None:
+    """The legends print the residual radius in N (length scale 1 m), and in N·m on the moments."""
+    built, report = standing
+    figures = build_static_figures(
+        built.placed_stance, built.mass, built.com, report, built.friction_options
+    )
+    radius = _artist(figures["wrench_section"], "residual_ball").get_radius()
+    assert _artist(figures["wrench_section"], "residual_ball").get_label() == (
+        f"residual ball, r = {radius:.3g} N (L = 1 m)"
+    )
+    sets = figures["force_and_moment_sets"]
+    assert _artist(sets, "force_residual_ball").get_label() == f"residual ball, r = {radius:.3g} N"
+    assert _artist(sets, "moment_residual_ball").get_label() == (
+        f"residual ball, r = {radius:.3g} N·m"
+    )

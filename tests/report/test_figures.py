@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from PIL import Image
 
@@ -22,7 +23,7 @@ from poise.report.figure_time_series import (
 )
 from poise.report.figure_trajectory import plot_ground_trajectories
 from poise.report.figure_wrench_section import plot_wrench_section
-from poise.report.figure_wrench_sets import plot_force_and_moment_sets
+from poise.report.figure_wrench_sets import TICKS_PER_AXIS, plot_force_and_moment_sets
 from poise.report.palette import COLORS
 
 VISIBLE_SHARE = 1e-3  # a drawn quantity covers at least 0.1 % of the figure's pixels
@@ -274,3 +275,20 @@ def test_ground_trajectories_label_simultaneous_phase_changes_once() -> None:
     texts = [text.get_text() for text in figure.axes[0].texts]
     assert texts == ["lift off ×2 (0.56 s)", "touch down (0.80 s)"]
     assert _artist(figure, "phase_changes").get_xydata().shape == (3, 2)
+
+
+def test_force_and_moment_sets_use_one_scale_and_legible_ticks() -> None:
+    """Each 3-D part spans the same length on its three axes, with at most 5 ticks on each."""
+    signs = np.array(np.meshgrid(*[[-1.0, 1.0]] * 6, indexing="ij")).reshape(6, -1).T
+    half_widths = np.array([540.0, 540.0, 735.0, 900.0, 900.0, 200.0])
+    vertices = signs * half_widths + np.array([0.0, 0.0, 735.0, 0.0, 0.0, 0.0])
+    figure = plot_force_and_moment_sets(vertices, [0.0, 0.0, 735.0, 0, 0, 0], residual_radius=30.0)
+    FigureCanvasAgg(figure).draw()
+    assert len(figure.axes) == 2
+    for axes in figure.axes:
+        limits = (axes.get_xlim(), axes.get_ylim(), axes.get_zlim())
+        spans = [np.ptp(limit) for limit in limits]
+        np.testing.assert_allclose(spans, spans[0])
+        for axis, (low, high) in zip((axes.xaxis, axes.yaxis, axes.zaxis), limits, strict=True):
+            shown = [tick for tick in axis.get_ticklocs() if low <= tick <= high]
+            assert 2 <= len(shown) <= TICKS_PER_AXIS + 1, (axis.axis_name, shown)

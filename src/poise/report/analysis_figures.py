@@ -32,12 +32,18 @@ from poise.report.figure_support import plot_support_region
 from poise.report.figure_wrench_section import plot_wrench_section
 from poise.report.figure_wrench_sets import plot_force_and_moment_sets
 
-__all__ = ["TRUNCATION_FACTOR", "build_static_figures", "compute_equilibrium_wrench"]
+__all__ = [
+    "RESIDUAL_LENGTH_SCALE",
+    "TRUNCATION_FACTOR",
+    "build_static_figures",
+    "compute_equilibrium_wrench",
+]
 
 logger = logging.getLogger(__name__)
 
 TRUNCATION_FACTOR: Final[float] = 2.0  # [-] drawn normal force, in body weights
 UPWARD_FORCE: Final[float] = 1e-9  # [N per unit generator] a generator pushing up
+RESIDUAL_LENGTH_SCALE: Final[float] = 1.0  # [m] L of the residual ball's wrench metric
 
 
 def compute_equilibrium_wrench(mass: float) -> np.ndarray:
@@ -79,7 +85,9 @@ def build_static_figures(
     cone = stance.contact_wrench_cone(centre, edges=edges, approximation=approximation)
     equilibrium = compute_equilibrium_wrench(mass)
     weight = float(equilibrium[2])
-    radius = residual_radius(stance, equilibrium, centre, 1.0, edges, approximation)
+    radius = residual_radius(
+        stance, equilibrium, centre, RESIDUAL_LENGTH_SCALE, edges, approximation
+    )
     drawn_radius = radius if np.isfinite(radius) else None
     halfspaces = np.asarray(cone.halfspaces)
     if halfspaces.shape[0] > 0:
@@ -92,6 +100,7 @@ def build_static_figures(
             extent=weight,
             residual_radius=drawn_radius,
             axis_labels=("f_x [N]", "τ_y at the CoM [N·m]"),
+            radius_unit=f" N (L = {RESIDUAL_LENGTH_SCALE:g} m)",
             title="Contact wrench cone at the CoM, section through the equilibrium",
         )
     else:

@@ -36,6 +36,7 @@ def plot_wrench_section(
     extent: float,
     residual_radius: float | None = None,
     axis_labels: Sequence[str] = ("first direction", "second direction"),
+    radius_unit: str = "",
     title: str = "Section of the contact wrench set",
     size: tuple[int, int] = DEFAULT_SIZE,
 ) -> Figure:
@@ -48,6 +49,7 @@ def plot_wrench_section(
         extent: half side of the drawn square around :math:`w_0` (clips a cone).
         residual_radius: :math:`r \ge 0` of the residual ball, or None.
         axis_labels: labels of the two axes, with their units.
+        radius_unit: printed after the radius in the legend, e.g. ``" N (L = 1 m)"``.
         title: the figure's title.
         size: (width, height) [pixel].
 
@@ -100,7 +102,7 @@ def plot_wrench_section(
             fill=False,
             edgecolor=COLORS["residual_ball"],
             linewidth=1.5,
-            label=f"residual ball, r = {residual_radius:.3g}",
+            label=f"residual ball, r = {residual_radius:.3g}{radius_unit}",
         )
         disc.set_gid("residual_ball")
         axes.add_patch(disc)

@@ -6,16 +6,20 @@ drawn as two convex hulls: the **force set** :math:`\operatorname{conv}(f_i)`
 [N] and the **moment set** :math:`\operatorname{conv}(\tau_i)` [N·m] (the
 projections of the 6-D set, since the projection of a hull is the hull of the
 projections). The equilibrium wrench :math:`w_0` is a point in each, and the
-residual ball of radius :math:`r` (in the wrench metric the radius was computed
-with) projects onto a ball of radius :math:`r` around each part of :math:`w_0`.
+residual ball of radius :math:`r` [N] (in the wrench metric with length scale
+:math:`L` = 1 m, :mod:`poise.balance.residual_radius`) projects onto a ball of
+radius :math:`r` [N] around :math:`f_0` and :math:`r L` [N·m] around
+:math:`\tau_0`. Both parts are drawn at one scale on their three axes, so that
+the balls are round and the sets keep their shape.
 """
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Final
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 from scipy.spatial import ConvexHull, QhullError
 
@@ -24,9 +28,10 @@ from poise.report._arrays import as_matrix, as_vector
 from poise.report.canvas import create_figure
 from poise.report.palette import COLORS
 
-__all__ = ["plot_force_and_moment_sets"]
+__all__ = ["TICKS_PER_AXIS", "plot_force_and_moment_sets"]
 
 _SPHERE_SAMPLES = 16  # meridians and parallels of the drawn residual ball
+TICKS_PER_AXIS: Final[int] = 4  # at most this many tick intervals on an axis of a 3-D set
 
 
 def _draw_set(
@@ -81,15 +86,20 @@ def _draw_set(
             centre[2] + radius * np.cos(v),
             color=COLORS["residual_ball"],
             linewidth=0.6,
-            label=f"residual ball, r = {radius:.3g}",
+            label=f"residual ball, r = {radius:.3g} {unit}",
         )
         surface.set_gid(f"{name}_residual_ball")
+    # One scale on the three axes (a cube around the set), so that the ball is
+    # drawn round and the set keeps its shape; few ticks, so that they stay legible.
     everything = np.vstack([points, centre])
     low, high = everything.min(axis=0), everything.max(axis=0)
-    axes.set_xlim(low[0], high[0])
-    axes.set_ylim(low[1], high[1])
-    axes.set_zlim(low[2], high[2])
+    middle, half = 0.5 * (low + high), 0.5 * float(np.max(high - low))
+    axes.set_xlim(middle[0] - half, middle[0] + half)
+    axes.set_ylim(middle[1] - half, middle[1] + half)
+    axes.set_zlim(middle[2] - half, middle[2] + half)
     axes.set_box_aspect((1.0, 1.0, 1.0))
+    for axis in (axes.xaxis, axes.yaxis, axes.zaxis):
+        axis.set_major_locator(MaxNLocator(TICKS_PER_AXIS))
     axes.set_xlabel(f"x [{unit}]")
     axes.set_ylabel(f"y [{unit}]")
     axes.set_zlabel(f"z [{unit}]")
