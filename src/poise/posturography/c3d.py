@@ -49,6 +49,45 @@ __all__ = ["SUPPORTED_PLATE_TYPES", "read_c3d_force_plates"]
 
 SUPPORTED_PLATE_TYPES: tuple[int, ...] = (1, 2, 3, 4)
 _CHANNEL_COUNT = {1: 6, 2: 6, 3: 8, 4: 6}
+_BLOCK = 512  # [bytes], a C3D block
+_PROCESSORS = (84, 85, 86)  # parameter-section processor types: Intel, DEC, MIPS (big-endian)
+
+
+def _check_complete(path: Path) -> None:
+    """Raise :class:`DataError` when the file is shorter than its header's frames need.
+
+    The C3D header (first 512-byte block, 16-bit words) gives the 3D point count
+    (word 2), the analog samples per frame (word 3), the first and last frames
+    (words 4, 5), the scale factor (words 7–8, negative for float storage) and the
+    first data block (word 9), in the byte order of the processor named by the
+    parameter section's fourth byte (84 Intel, 85 DEC, 86 MIPS). ezc3d reads a
+    truncated file without complaint and shortens the trial silently.
+    """
+    size = path.stat().st_size
+    with path.open("rb") as handle:
+        header = handle.read(_BLOCK)
+        if len(header) < _BLOCK or header[0] < 2:
+            return  # too short or odd to judge here: ezc3d says what is wrong
+        handle.seek((header[0] - 1) * _BLOCK + 3)
+        processor = handle.read(1)
+    if not processor or processor[0] not in _PROCESSORS:
+        return
+    order = ">" if processor[0] == _PROCESSORS[-1] else "<"
+    points, analogs, first, last = np.frombuffer(header[2:10], dtype=f"{order}u2").tolist()
+    data_block = int(np.frombuffer(header[16:18], dtype=f"{order}u2")[0])
+    sign_byte = {84: 15, 85: 13, 86: 12}[processor[0]]  # byte holding the float's sign bit
+    stored_as_float = bool(header[sign_byte] & 0x80)
+    frames = last - first + 1
+    if data_block < 2 or frames < 1:
+        return
+    frame_bytes = (4 * points + analogs) * (4 if stored_as_float else 2)
+    expected = (data_block - 1) * _BLOCK + frames * frame_bytes
+    if size < expected:
+        raise DataError(
+            f"{path.name} is truncated: its header announces {frames} frames of data, "
+            f"{expected} bytes in all, but the file has {size} bytes; copy or export the "
+            "trial again"
+        )
 
 
 def _open(path: Path) -> Any:
@@ -56,6 +95,7 @@ def _open(path: Path) -> Any:
 
     if not path.is_file():
         raise DataError(f"C3D file {str(path)!r} does not exist; check the path")
+    _check_complete(path)
     try:
         return ezc3d.c3d(str(path))
     except Exception as error:  # ezc3d raises bare RuntimeError/IOError on bad files

@@ -60,7 +60,7 @@ def lowpass_filter(
         raise DataError(
             f"cutoff must be in (0, {nyquist}) Hz (the Nyquist frequency), got {cutoff} Hz"
         )
-    if order < 2 or order % 2:
+    if not isinstance(order, (int, np.integer)) or order < 2 or order % 2:
         raise DataError(f"order must be an even integer >= 2 (forward-backward), got {order}")
     if not np.all(np.isfinite(data)):
         raise DataError("values hold non-finite samples; filter the force signals, not the CoP")
@@ -90,8 +90,15 @@ def resample_signal(values: np.ndarray, sampling_rate: float, new_rate: float) -
         DataError: a rate is not positive, or their ratio is not a fraction with a
             denominator up to :data:`RATE_RATIO_DENOMINATOR_LIMIT`.
     """
-    if not (sampling_rate > 0.0 and new_rate > 0.0):
-        raise DataError(f"sampling rates must be positive, got {sampling_rate} Hz -> {new_rate} Hz")
+    if not (
+        np.isfinite(sampling_rate)
+        and np.isfinite(new_rate)
+        and sampling_rate > 0.0
+        and new_rate > 0.0
+    ):
+        raise DataError(
+            f"sampling rates must be finite and positive, got {sampling_rate} Hz -> {new_rate} Hz"
+        )
     ratio = Fraction(new_rate / sampling_rate).limit_denominator(RATE_RATIO_DENOMINATOR_LIMIT)
     if (
         abs(float(ratio) - new_rate / sampling_rate)

@@ -101,6 +101,13 @@ class CopTrajectory:
                 f"time (n,), cop (n, 3) and normal_force (n,) must agree, got {time.shape}, "
                 f"{cop.shape}, {normal.shape}"
             )
+        if time.size < 2 or not np.all(np.diff(time) > 0.0):  # also false at a nan
+            raise DataError(
+                f"time must hold at least 2 strictly increasing sample times [s], got "
+                f"{time.size} samples{'' if time.size < 2 else ' not in increasing order'}; sort "
+                "the samples or fix the rate"
+            )
+        _check_threshold(self.force_threshold)
         if self.anteroposterior_axis not in (0, 1):
             raise DataError(
                 "anteroposterior_axis must be 0 (lab x) or 1 (lab y), got "
@@ -225,6 +232,13 @@ def compute_combined_cop(
             not in one horizontal plane (within :data:`COPLANARITY_TOLERANCE`).
     """
     threshold = _check_threshold(force_threshold)
+    if isinstance(recordings, ForcePlateRecording) or not all(
+        isinstance(recording, ForcePlateRecording) for recording in recordings
+    ):
+        raise DataError(
+            "recordings must be a sequence of ForcePlateRecording (the plates of "
+            f"read_force_plates), got {type(recordings).__name__}; use compute_cop for one plate"
+        )
     if len(recordings) == 0:
         raise DataError("recordings must hold at least one force plate, got none")
     time = recordings[0].time

@@ -6,6 +6,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from poise.errors import DataError
 from poise.posturography.c3d import read_c3d_force_plates
 from poise.posturography.recording import ForcePlateRecording
@@ -47,9 +49,9 @@ def select_plate(
     Raises:
         DataError: ``plate_number`` is not in ``1..len(recordings)``.
     """
-    if not 1 <= plate_number <= len(recordings):
+    if not isinstance(plate_number, (int, np.integer)) or not 1 <= plate_number <= len(recordings):
         raise DataError(
             f"plate number must be in 1..{len(recordings)} (the file has {len(recordings)} "
-            f"force plate(s)), got {plate_number}"
+            f"force plate(s)), got {plate_number!r}"
         )
     return recordings[plate_number - 1]

@@ -114,15 +114,30 @@ class ForcePlateRecording:
     def __post_init__(self) -> None:
         time = np.asarray(self.time, dtype=float)
         if time.ndim != 1 or time.size < 2:
-            raise ShapeError(f"time must have shape (n,) with n >= 2, got {time.shape}")
-        if not np.all(np.diff(time) > 0.0):
-            raise DataError("time must be strictly increasing; sort the samples or fix the rate")
+            raise ShapeError(
+                f"{self.name}: time must have shape (n,) with n >= 2 samples, got {time.shape}"
+            )
+        steps = np.diff(time)
+        if not np.all(steps > 0.0):  # also false at a nan
+            bad = int(np.flatnonzero(~(steps > 0.0))[0])
+            raise DataError(
+                f"{self.name}: time must be strictly increasing, but sample {bad + 1} is at "
+                f"{time[bad + 1]} s after {time[bad]} s; sort the samples or fix the rate"
+            )
         for field in ("force_in_plate", "moment_in_plate"):
             values = np.asarray(getattr(self, field), dtype=float)
             if values.shape != (time.size, 3):
-                raise ShapeError(f"{field} must have shape ({time.size}, 3), got {values.shape}")
-            if not np.all(np.isfinite(values)):
-                raise DataError(f"{field} holds non-finite samples; the recording is corrupt")
+                raise ShapeError(
+                    f"{self.name}: {field} must have shape ({time.size}, 3), got {values.shape}"
+                )
+            finite = np.isfinite(values)
+            if not np.all(finite):
+                bad = int(np.flatnonzero(~np.all(finite, axis=1))[0])
+                raise DataError(
+                    f"{self.name}: {field} holds a non-finite sample {values[bad].tolist()} at "
+                    f"t = {time[bad]} s (sample {bad}); the recording is corrupt or has a gap: "
+                    "cut or fill it first"
+                )
             object.__setattr__(self, field, _read_only(values))
         for field, shape in (
             ("origin_in_plate", (3,)),
@@ -131,7 +146,11 @@ class ForcePlateRecording:
         ):
             values = np.asarray(getattr(self, field), dtype=float)
             if values.shape != shape:
-                raise ShapeError(f"{field} must have shape {shape}, got {values.shape}")
+                raise ShapeError(
+                    f"{self.name}: {field} must have shape {shape}, got {values.shape}"
+                )
+            if not np.all(np.isfinite(values)):
+                raise DataError(f"{self.name}: {field} must be finite, got {values.tolist()}")
             object.__setattr__(self, field, _read_only(values))
         rotation = self.rotation_lab_from_plate
         if not np.allclose(rotation.T @ rotation, np.eye(3), atol=ORTHOGONALITY_TOLERANCE):

@@ -10,6 +10,7 @@ resultant distance RD; a name without suffix is the resultant.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Final
 
 import numpy as np
 
@@ -18,6 +19,7 @@ from poise.posturography.cop import CopTrajectory
 from poise.posturography.sway_frequency import (
     DEFAULT_BAND,
     DEFAULT_SEGMENT_DURATION,
+    NEGLIGIBLE_POWER,
     PowerSpectrum,
     compute_power_spectrum,
     compute_spectral_measures,
@@ -36,7 +38,16 @@ from poise.posturography.sway_time import (
     remove_mean,
 )
 
-__all__ = ["SwayAnalysis", "SwayMeasure", "compute_sway_analysis"]
+__all__ = [
+    "MINIMUM_SAMPLES",
+    "MINIMUM_SWAY",
+    "SwayAnalysis",
+    "SwayMeasure",
+    "compute_sway_analysis",
+]
+
+MINIMUM_SAMPLES: Final[int] = 8  # [-], fewest samples of a trajectory (Welch's spectrum needs 8)
+MINIMUM_SWAY: Final[float] = float(np.sqrt(NEGLIGIBLE_POWER))  # [m], 0.1 nm: a still CoP
 
 
 @dataclass(frozen=True)
@@ -97,9 +108,21 @@ def compute_sway_analysis(
     """Return every sway measure of ``trajectory`` (AP/ML as the trajectory names them).
 
     Raises:
-        DataError: the trajectory has gaps (the message lists them and the fix), or
-            the band does not fit the record.
+        DataError: ``trajectory`` is not a :class:`CopTrajectory`, holds fewer than
+            :data:`MINIMUM_SAMPLES` samples, has gaps (the message lists them and the
+            fix), does not move (:data:`MINIMUM_SWAY`), or the band does not fit the
+            record.
     """
+    if not isinstance(trajectory, CopTrajectory):
+        raise DataError(
+            f"trajectory must be a CopTrajectory, got {type(trajectory).__name__}; compute it "
+            "with compute_cop(recording) or compute_combined_cop(recordings)"
+        )
+    if trajectory.time.size < MINIMUM_SAMPLES:
+        raise DataError(
+            f"the trajectory must hold at least {MINIMUM_SAMPLES} samples for sway measures, got "
+            f"{trajectory.time.size}; choose a longer window"
+        )
     if trajectory.has_gaps():
         spans = ", ".join(f"[{g.start:.3f}, {g.end:.3f}] s" for g in trajectory.gaps)
         raise DataError(
@@ -107,6 +130,13 @@ def compute_sway_analysis(
             f"{trajectory.force_threshold} N) during {spans}; choose a window without gaps"
         )
     points = remove_mean(trajectory.anteroposterior, trajectory.mediolateral)
+    spread = float(np.max(np.hypot(points[:, 0], points[:, 1])))
+    if not spread > MINIMUM_SWAY:
+        raise DataError(
+            f"the centre of pressure does not move in this trajectory (largest distance from "
+            f"its mean {spread:.3g} m, at most {MINIMUM_SWAY} m): sway measures such as the mean "
+            "frequency are undefined; check that a person stands on the plate"
+        )
     duration = float(trajectory.time[-1] - trajectory.time[0])
     rate = trajectory.sampling_rate
     mean_distance = compute_mean_distance(points)

@@ -63,7 +63,8 @@ class TextExportColumns:
         return cls(force_x, force_y, force_z, moment_x, moment_y, moment_z, time)
 
 
-def _read_table(path: Path, delimiter: str) -> tuple[list[str], np.ndarray]:
+def _read_table(path: Path, delimiter: str) -> tuple[list[str], list[list[str]], list[int]]:
+    """Return the header, the fields of each data line and each line's number in the file."""
     if not path.is_file():
         raise DataError(f"force-plate export {str(path)!r} does not exist; check the path")
     try:
@@ -72,26 +73,80 @@ def _read_table(path: Path, delimiter: str) -> tuple[list[str], np.ndarray]:
         raise DataError(
             f"{path.name} is not a text file (not UTF-8); give a CSV/TSV export or a C3D file"
         ) from None
-    content = [line for line in lines if line.strip() and not line.lstrip().startswith("#")]
+    content = [
+        (number, line)
+        for number, line in enumerate(lines, start=1)
+        if line.strip() and not line.lstrip().startswith("#")
+    ]
     if len(content) < 3:
         raise DataError(
             f"{path.name} must hold a header line and at least two samples, got "
             f"{max(len(content) - 1, 0)} data lines"
         )
-    header = [name.strip() for name in content[0].split(delimiter)]
-    rows = []
-    for number, line in enumerate(content[1:], start=2):
+    header = [name.strip() for name in content[0][1].split(delimiter)]
+    rows, numbers = [], []
+    for number, line in content[1:]:
         fields = line.split(delimiter)
         if len(fields) != len(header):
             raise DataError(
-                f"{path.name}: data line {number} has {len(fields)} fields, the header has "
-                f"{len(header)}; check the delimiter ({delimiter!r})"
+                f"{path.name}: line {number} has {len(fields)} fields, the header has "
+                f"{len(header)}; check the delimiter ({delimiter!r}) or whether the file is "
+                "truncated"
             )
-        try:
-            rows.append([float(value) for value in fields])
-        except ValueError:
-            raise DataError(f"{path.name}: data line {number} holds a non-numeric value") from None
-    return header, np.array(rows)
+        rows.append(fields)
+        numbers.append(number)
+    return header, rows, numbers
+
+
+def _parse_columns(
+    path: Path,
+    header: list[str],
+    rows: list[list[str]],
+    numbers: list[int],
+    indices: list[int],
+) -> np.ndarray:
+    """Return the ``(n, len(indices))`` numbers of the columns ``indices``, all finite."""
+    table = np.empty((len(rows), len(indices)))
+    for row, (fields, number) in enumerate(zip(rows, numbers, strict=True)):
+        for column, index in enumerate(indices):
+            text = fields[index].strip()
+            try:
+                value = float(text)
+            except ValueError:
+                raise DataError(
+                    f"{path.name}: line {number}, column {header[index]!r} holds {text!r}, not a "
+                    "number; fix the value or the delimiter"
+                ) from None
+            if not np.isfinite(value):
+                raise DataError(
+                    f"{path.name}: line {number}, column {header[index]!r} holds {text!r}; "
+                    "force-plate samples must be finite: cut or fill the gap first"
+                )
+            table[row, column] = value
+    return table
+
+
+def _delimiter_hint(header: list[str], delimiter: str) -> str:
+    if len(header) != 1:
+        return ""
+    for candidate in (",", ";", "\t", " "):
+        if candidate != delimiter and candidate in header[0]:
+            return f"; the header looks {candidate!r}-delimited: pass delimiter={candidate!r}"
+    return ""
+
+
+def _positive_rate(sampling_rate: object, path: Path, time_column: str | None) -> float:
+    try:
+        rate = float(sampling_rate)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        rate = float("nan")
+    if not (np.isfinite(rate) and rate > 0.0):
+        raise DataError(
+            f"{path.name} has no time column {time_column!r} and sampling_rate is "
+            f"{sampling_rate!r}; give the rate in Hz (a finite number > 0, --rate) or a time "
+            "column"
+        )
+    return rate
 
 
 def read_text_export(
@@ -119,12 +174,25 @@ def read_text_export(
         delimiter: the field separator, to override the default.
 
     Raises:
-        DataError: missing file or columns, non-numeric data, no timing, bad units.
+        DataError: missing file or columns, non-numeric or non-finite values in the
+            force, moment or time columns (other columns are not read), no timing,
+            bad units, a bad ``origin``.
     """
     file_path = Path(path)
     names = columns or TextExportColumns()
     separator = delimiter or ("\t" if file_path.suffix.lower() in (".tsv", ".txt") else ",")
-    header, table = _read_table(file_path, separator)
+    if plate_z_axis not in ("down", "up"):
+        raise DataError(f"plate_z_axis must be 'down' or 'up', got {plate_z_axis!r}")
+    try:
+        origin_values = np.asarray(origin, dtype=float)
+    except (TypeError, ValueError):
+        origin_values = np.full(0, np.nan)
+    if origin_values.shape != (3,) or not np.all(np.isfinite(origin_values)):
+        raise DataError(
+            f"origin must be 3 finite numbers (the C3D ORIGIN vector, in {length_unit}), got "
+            f"{origin!r}"
+        )
+    header, rows, numbers = _read_table(file_path, separator)
     lookup = {name.lower(): index for index, name in enumerate(header)}
     wanted = [names.force_x, names.force_y, names.force_z]
     wanted += [names.moment_x, names.moment_y, names.moment_z]
@@ -133,23 +201,19 @@ def read_text_export(
         raise DataError(
             f"{file_path.name} lacks the columns {missing}; its header has {header}. Name the "
             "force and moment columns with --columns Fx,Fy,Fz,Mx,My,Mz"
+            + _delimiter_hint(header, separator)
         )
-    values = table[:, [lookup[name.strip().lower()] for name in wanted]]
-    force = values[:, :3] * force_factor(force_unit, "force_unit")
-    moment = values[:, 3:] * moment_factor(moment_unit, "moment_unit")
+    indices = [lookup[name.strip().lower()] for name in wanted]
     has_time = names.time is not None and names.time.strip().lower() in lookup
     if has_time and names.time is not None:
-        time = table[:, lookup[names.time.strip().lower()]]
-    elif sampling_rate is not None and sampling_rate > 0.0:
-        time = np.arange(table.shape[0]) / float(sampling_rate)
+        indices.append(lookup[names.time.strip().lower()])
     else:
-        raise DataError(
-            f"{file_path.name} has no time column {names.time!r} and sampling_rate is "
-            f"{sampling_rate}; give the rate in Hz (--rate) or a time column"
-        )
-    if plate_z_axis not in ("down", "up"):
-        raise DataError(f"plate_z_axis must be 'down' or 'up', got {plate_z_axis!r}")
-    origin_vector = np.asarray(origin, dtype=float) * length_factor(length_unit, "length_unit")
+        rate = _positive_rate(sampling_rate, file_path, names.time)
+    values = _parse_columns(file_path, header, rows, numbers, indices)
+    force = values[:, :3] * force_factor(force_unit, "force_unit")
+    moment = values[:, 3:6] * moment_factor(moment_unit, "moment_unit")
+    time = values[:, 6] if has_time else np.arange(values.shape[0]) / rate
+    origin_vector = origin_values * length_factor(length_unit, "length_unit")
     if plate_z_axis == "down":
         rotation = np.diag([1.0, -1.0, -1.0])
     else:

@@ -1,0 +1,212 @@
+"""Bad force-plate files and arguments: a DataError naming the file, line or argument, never NaN."""
+
+from __future__ import annotations
+
+import math
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from synthetic_plates import PlateSpec, corners_in_lab, make_trial, plate_wrench, write_c3d
+
+from poise.errors import DataError
+from poise.posturography import (
+    EXAMPLE_RECORDING,
+    compute_combined_cop,
+    compute_cop,
+    compute_sway_analysis,
+    lowpass_recording,
+    read_c3d_force_plates,
+    read_force_plates,
+    read_text_export,
+    resample_recording,
+    select_plate,
+)
+from poise.posturography.cop import CopTrajectory
+from poise.posturography.recording import ForcePlateRecording
+
+CENTRE = np.array([0.3, 0.2, 0.0])  # [m]
+ORIGIN = np.array([0.0, 0.0, -0.04])  # [m]
+HEADER = "time,Fx,Fy,Fz,Mx,My,Mz"
+
+
+def _c3d_bytes() -> bytes:
+    trial = make_trial(200, CENTRE, seed=3)
+    force, moment = plate_wrench(trial, CENTRE, ORIGIN)
+    spec = PlateSpec(
+        2,
+        np.vstack([force.T, moment.T]),
+        ["N", "N", "N", "N.m", "N.m", "N.m"],
+        corners_in_lab(CENTRE),
+        ORIGIN,
+    )
+    with tempfile.TemporaryDirectory() as folder:
+        return write_c3d(Path(folder) / "trial.c3d", [spec], "m").read_bytes()
+
+
+C3D_BYTES = _c3d_bytes()
+DATA_START = 3 * 512  # [bytes] past the header and parameter blocks of the synthetic file
+
+
+@settings(max_examples=20)
+@given(kept=st.integers(DATA_START, len(C3D_BYTES) - 1))
+def test_a_truncated_c3d_is_refused(kept: int) -> None:
+    """A C3D cut anywhere in its data raises DataError instead of a silently shorter trial."""
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "cut.c3d"
+        path.write_bytes(C3D_BYTES[:kept])
+        with pytest.raises(DataError, match=rf"cut.c3d is truncated: .* the file has {kept} bytes"):
+            read_c3d_force_plates(path)
+
+
+def test_a_complete_c3d_reads_all_its_samples(tmp_path: Path) -> None:
+    """The completeness check passes the whole file: 200 analog samples come back."""
+    path = tmp_path / "whole.c3d"
+    path.write_bytes(C3D_BYTES)
+    (recording,) = read_c3d_force_plates(path)
+    assert recording.sample_count == 200
+
+
+def _export(tmp_path: Path, lines: list[str], name: str = "plate.csv") -> Path:
+    path = tmp_path / name
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
+
+
+def _rows(count: int = 3) -> list[str]:
+    return [f"{0.01 * k:.2f},0,0,700,0,0,0" for k in range(count)]
+
+
+@pytest.mark.parametrize("value", ["nan", "inf", "-inf"])
+def test_a_non_finite_force_names_the_line_and_column(tmp_path: Path, value: str) -> None:
+    """nan or inf in Fz is reported with its file line and column name."""
+    rows = _rows()
+    rows[1] = f"0.01,0,0,{value},0,0,0"
+    path = _export(tmp_path, [HEADER, *rows])
+    with pytest.raises(DataError, match=f"plate.csv: line 3, column 'Fz' holds '{value}'"):
+        read_text_export(path)
+
+
+def test_a_non_finite_time_names_the_line(tmp_path: Path) -> None:
+    """A nan time is reported at its line, not as an unsorted recording."""
+    rows = _rows()
+    rows[2] = "nan,0,0,700,0,0,0"
+    with pytest.raises(DataError, match="line 4, column 'time' holds 'nan'"):
+        read_text_export(_export(tmp_path, [HEADER, *rows]))
+
+
+def test_columns_that_are_not_read_may_hold_text_or_gaps(tmp_path: Path) -> None:
+    """An extra column with labels or nan (a CoP column when unloaded) does not stop the read."""
+    rows = [f"{row},nan,label" for row in _rows()]
+    recording = read_text_export(_export(tmp_path, [f"{HEADER},COPx,event", *rows]))
+    assert recording.sample_count == 3
+
+
+def test_a_non_finite_origin_is_refused(tmp_path: Path) -> None:
+    """origin with a nan raises DataError naming origin, instead of NaN centres of pressure."""
+    path = _export(tmp_path, [HEADER, *_rows()])
+    with pytest.raises(DataError, match=r"origin must be 3 finite numbers .*got \(nan, 0.0, 0.0\)"):
+        read_text_export(path, origin=(math.nan, 0.0, 0.0))
+
+
+@pytest.mark.parametrize("rate", [math.inf, math.nan, -100.0, 0.0, "fast"])
+def test_a_bad_sampling_rate_is_refused(tmp_path: Path, rate: object) -> None:
+    """Without a time column, sampling_rate must be a finite number of Hz > 0."""
+    path = _export(tmp_path, ["Fx,Fy,Fz,Mx,My,Mz", *["0,0,700,0,0,0"] * 3])
+    with pytest.raises(DataError, match=rf"sampling_rate is {rate!r}"):
+        read_text_export(path, sampling_rate=rate)  # type: ignore[arg-type]
+
+
+def test_a_wrong_delimiter_is_pointed_out(tmp_path: Path) -> None:
+    """A comma-separated .tsv gets the hint to pass delimiter=','."""
+    path = _export(tmp_path, ["Fx,Fy,Fz,Mx,My,Mz", *["0,0,700,0,0,0"] * 3], "plate.tsv")
+    with pytest.raises(DataError, match="pass delimiter=','"):
+        read_text_export(path, sampling_rate=100.0)
+
+
+def test_unsorted_times_name_the_sample(tmp_path: Path) -> None:
+    """A repeated time names the file and the sample where time stops increasing."""
+    rows = _rows()
+    rows[2] = "0.01,0,0,700,0,0,0"
+    with pytest.raises(DataError, match=r"plate.csv: time must be strictly increasing, .*sample 2"):
+        read_text_export(_export(tmp_path, [HEADER, *rows]))
+
+
+def _recording(**changes: object) -> ForcePlateRecording:
+    fields: dict[str, object] = {
+        "name": "plate 1",
+        "time": [0.0, 0.01, 0.02],
+        "force_in_plate": np.tile([0.0, 0.0, 700.0], (3, 1)),
+        "moment_in_plate": np.zeros((3, 3)),
+        "origin_in_plate": np.zeros(3),
+        "surface_centre_in_lab": np.zeros(3),
+        "rotation_lab_from_plate": np.diag([1.0, -1.0, -1.0]),
+    }
+    fields.update(changes)
+    return ForcePlateRecording(**fields)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("field", ["origin_in_plate", "surface_centre_in_lab"])
+def test_a_non_finite_plate_pose_is_refused(field: str) -> None:
+    """A nan in the plate's origin or centre raises instead of giving NaN centres of pressure."""
+    with pytest.raises(DataError, match=f"plate 1: {field} must be finite"):
+        _recording(**{field: [math.nan, 0.0, 0.0]})
+
+
+def test_a_non_finite_sample_names_its_time() -> None:
+    """A non-finite force sample is reported with the time it was taken at."""
+    force = np.tile([0.0, 0.0, 700.0], (3, 1))
+    force[1, 2] = math.inf
+    with pytest.raises(DataError, match=r"force_in_plate holds a non-finite sample .* t = 0.01 s"):
+        _recording(force_in_plate=force)
+
+
+def _trajectory(cop: np.ndarray, rate: float = 100.0) -> CopTrajectory:
+    count = cop.shape[0]
+    return CopTrajectory(np.arange(count) / rate, cop, np.full(count, 700.0), 20.0)
+
+
+@given(x=st.floats(-1.0, 1.0), y=st.floats(-1.0, 1.0))
+def test_a_still_centre_of_pressure_has_no_sway_measures(x: float, y: float) -> None:
+    """A CoP that never moves raises DataError, not ZeroDivisionError or a NaN frequency."""
+    cop = np.tile([x, y, 0.0], (500, 1))
+    with pytest.raises(DataError, match="the centre of pressure does not move"):
+        compute_sway_analysis(_trajectory(cop))
+
+
+def test_sway_needs_a_trajectory_of_enough_samples() -> None:
+    """A recording instead of a trajectory, or 5 samples, are named errors."""
+    (recording,) = read_force_plates(EXAMPLE_RECORDING)
+    with pytest.raises(DataError, match="trajectory must be a CopTrajectory, got Force"):
+        compute_sway_analysis(recording)  # type: ignore[arg-type]
+    with pytest.raises(DataError, match="at least 8 samples for sway measures, got 5"):
+        compute_sway_analysis(compute_cop(recording).window(0.0, 0.04))
+
+
+def test_a_trajectory_needs_increasing_times() -> None:
+    """CopTrajectory refuses times that decrease, are nan, or hold a single sample."""
+    for time in ([0.0, 0.02, 0.01], [0.0, math.nan, 0.02], [0.0]):
+        count = len(time)
+        with pytest.raises(DataError, match="strictly increasing sample times"):
+            CopTrajectory(np.array(time), np.zeros((count, 3)), np.full(count, 700.0), 20.0)
+
+
+def test_combining_one_recording_not_in_a_sequence_is_named() -> None:
+    """compute_combined_cop(recording) says to pass a sequence or use compute_cop."""
+    (recording,) = read_force_plates(EXAMPLE_RECORDING)
+    with pytest.raises(DataError, match="use compute_cop for one plate"):
+        compute_combined_cop(recording)  # type: ignore[arg-type]
+
+
+def test_conditioning_and_selection_refuse_bad_arguments() -> None:
+    """resample to inf Hz, a filter order given as text, a plate number as text: DataError."""
+    (recording,) = read_force_plates(EXAMPLE_RECORDING)
+    with pytest.raises(DataError, match=r"finite and positive, got .* inf Hz"):
+        resample_recording(recording, math.inf)
+    with pytest.raises(DataError, match="order must be an even integer"):
+        lowpass_recording(recording, 10.0, "4")  # type: ignore[arg-type]
+    with pytest.raises(DataError, match=r"plate number must be in 1..1 .* got '1'"):
+        select_plate((recording,), "1")  # type: ignore[arg-type]
