@@ -27,6 +27,7 @@ from poise.report.figure_wrench_sets import TICKS_PER_AXIS, plot_force_and_momen
 from poise.report.palette import COLORS
 
 VISIBLE_SHARE = 1e-3  # a drawn quantity covers at least 0.1 % of the figure's pixels
+MARKER_SHARE = 1e-5  # a visible marker covers at least 5 of the figure's 480 000 pixels
 SQUARE = np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])
 
 
@@ -67,11 +68,11 @@ def test_support_region_figure_draws_the_given_points_and_the_margin(tmp_path: P
     # CoM (0.3, 0.1) in the square of half side 0.5: nearest edge x = 0.5, distance 0.2 m
     com_margin = _artist(figure, "com_margin")
     np.testing.assert_allclose(com_margin.get_xydata(), [[0.3, 0.1], [0.5, 0.1]], atol=1e-12)
-    assert com_margin.get_label() == "com margin = 200.0 mm"
+    assert com_margin.get_label() == "CoM margin = 200.0 mm"
     # XCoM (0.9, 0.2) in the square of half side 1: nearest edge x = 1, distance 0.1 m
     xcom_margin = _artist(figure, "xcom_margin")
     np.testing.assert_allclose(xcom_margin.get_xydata(), [[0.9, 0.2], [1.0, 0.2]], atol=1e-12)
-    assert xcom_margin.get_label() == "xcom margin = 100.0 mm"
+    assert xcom_margin.get_label() == "XCoM margin (margin of stability) = 100.0 mm"
 
 
 def test_support_region_margin_is_negative_outside(tmp_path: Path) -> None:
@@ -79,7 +80,7 @@ def test_support_region_margin_is_negative_outside(tmp_path: Path) -> None:
     figure = plot_support_region(SQUARE, [2.0, 3.0])
     margin = _artist(figure, "com_margin")
     np.testing.assert_allclose(margin.get_xydata(), [[2.0, 3.0], [1.0, 1.0]], atol=1e-12)
-    assert margin.get_label() == f"com margin = {-1000.0 * np.sqrt(5.0):.1f} mm"
+    assert margin.get_label() == f"CoM margin = {-1000.0 * np.sqrt(5.0):.1f} mm"
 
 
 def test_wrench_section_of_a_box_is_the_rectangle_of_its_two_half_widths(tmp_path: Path) -> None:
@@ -292,3 +293,21 @@ def test_force_and_moment_sets_use_one_scale_and_legible_ticks() -> None:
         for axis, (low, high) in zip((axes.xaxis, axes.yaxis, axes.zaxis), limits, strict=True):
             shown = [tick for tick in axis.get_ticklocs() if low <= tick <= high]
             assert 2 <= len(shown) <= TICKS_PER_AXIS + 1, (axis.axis_name, shown)
+
+
+def test_support_region_shows_every_point_of_a_body_at_rest() -> None:
+    """CoM projection, CoP, ZMP and XCoM at one place are all seen (nested), legend aside."""
+    point = [0.2, 0.1]
+    figure = plot_support_region(SQUARE, point, cop=point, zmp=point, xcom=point)
+    figure.axes[0].get_legend().remove()
+    for name in ("com", "cop", "zmp", "xcom"):
+        assert _colour_share(figure, COLORS[name]) > MARKER_SHARE, name
+
+
+def test_support_region_tells_the_two_margins_apart() -> None:
+    """The CoM margin is dashed, the XCoM margin dotted, each named as in the margins table."""
+    figure = plot_support_region(SQUARE, [0.3, 0.1], xcom=[0.5, 0.0])
+    com_margin, xcom_margin = _artist(figure, "com_margin"), _artist(figure, "xcom_margin")
+    assert (com_margin.get_linestyle(), xcom_margin.get_linestyle()) == ("--", ":")
+    assert com_margin.get_label().startswith("CoM margin = ")
+    assert xcom_margin.get_label().startswith("XCoM margin (margin of stability) = ")

@@ -1,14 +1,17 @@
 r"""The support region figure: support polygon, static CoM region, CoM, CoP, ZMP, XCoM.
 
 The margin is drawn as what it is, a distance: a segment from the point (the CoM
-ground projection, or the XCoM) to the nearest point of the region's boundary,
-labelled with the signed distance (positive inside, :mod:`poise.conventions`).
+ground projection, dashed, or the XCoM, dotted) to the nearest point of the
+region's boundary, labelled with the signed distance (positive inside,
+:mod:`poise.conventions`). Points that coincide are drawn as nested markers.
 Coordinates are world x–y [m].
 """
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Mapping
+from types import MappingProxyType
+from typing import Any, Final
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -20,7 +23,17 @@ from poise.report._arrays import as_matrix, as_vector
 from poise.report.canvas import DEFAULT_SIZE, create_figure, finish_ground_axes
 from poise.report.palette import COLORS
 
-__all__ = ["compute_nearest_boundary_point", "plot_support_region"]
+__all__ = ["MARKER_SIZES", "compute_nearest_boundary_point", "plot_support_region"]
+
+MARKER_SIZES: Final[Mapping[str, float]] = MappingProxyType(
+    {"xcom": 14.0, "zmp": 11.0, "cop": 8.0, "com": 5.0}
+)
+"""[pt] of each point's marker, largest first and drawn first: points that coincide (a
+body at rest has its CoM projection, CoP, ZMP and XCoM at one place) stay visible as
+nested markers."""
+_POINT_LAYER = 3.0  # matplotlib zorder of the first (largest) marker, over the regions
+_MARGIN_STYLES = {"com": "--", "xcom": ":"}
+_MARGIN_LABELS = {"com": "CoM margin", "xcom": "XCoM margin (margin of stability)"}
 
 
 def compute_nearest_boundary_point(polygon: Any, point: Any) -> np.ndarray:
@@ -67,9 +80,9 @@ def _draw_margin(axes: Any, region: np.ndarray, point: np.ndarray, name: str) ->
         [point[0], nearest[0]],
         [point[1], nearest[1]],
         color=COLORS["margin"],
-        linestyle="--",
+        linestyle=_MARGIN_STYLES[name],
         linewidth=1.2,
-        label=f"{name} margin = {1000.0 * distance:.1f} mm",
+        label=f"{_MARGIN_LABELS[name]} = {1000.0 * distance:.1f} mm",
     )
     line.set_gid(f"{name}_margin")
 
@@ -129,9 +142,10 @@ def plot_support_region(
             [value[1]],
             linestyle="none",
             marker=markers[name],
-            markersize=8,
+            markersize=MARKER_SIZES[name],
             color=COLORS[name],
             label=labels[name],
+            zorder=_POINT_LAYER + list(MARKER_SIZES).index(name),
         )
         line.set_gid(name)
     com_base = region if region is not None else polygon
