@@ -73,7 +73,7 @@ def test_report_states_tables_scenario_and_versions(
     page = sample_report[0].read_text(encoding="utf-8")
     assert "<td>100.0</td>" in page  # com_margin 0.1 m
     assert "<td>inside &lt;region&gt;</td>" in page
-    assert "<td>0.5</td><td>half way</td>" in page
+    assert "<td>0.500</td><td>half way</td>" in page
     assert "mannequin: {stature: 1.75}" in page
     assert f"<td>numpy</td><td>{metadata.version('numpy')}</td>" in page
     assert f"<td>matplotlib</td><td>{metadata.version('matplotlib')}</td>" in page
@@ -103,3 +103,11 @@ def test_a_motion_without_events_says_so() -> None:
     analyses = {"a": {"com_margin": 0.0}}
     assert "<p>No event.</p>" in render_report(title="t", analyses=analyses, events=[])
     assert 'id="events"' not in render_report(title="t", analyses=analyses)
+
+
+def test_event_times_share_one_number_of_decimals() -> None:
+    """Event times read down one column alike, to the millisecond: 0.559 and 1.400, not 1.4."""
+    events = [{"time": 0.559, "kind": "lift_off"}, {"time": 1.4, "kind": "lift_off"}]
+    page = render_report(title="t", analyses={"a": {"reason": "r"}}, events=events)
+    assert "<td>0.559</td><td>lift_off</td>" in page
+    assert "<td>1.400</td><td>lift_off</td>" in page

@@ -1,7 +1,7 @@
 """HTML tables of a report: margins per analysis, events, versions.
 
 Every cell is escaped; numbers are printed with their unit (margins in mm, as a
-person reads them), booleans as yes/no.
+person reads them; event times in s, to the millisecond), booleans as yes/no.
 """
 
 from __future__ import annotations
@@ -11,6 +11,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any, Final
 
 __all__ = [
+    "EVENT_TIME_DECIMALS",
     "MARGIN_COLUMNS",
     "render_events_table",
     "render_margins_table",
@@ -28,6 +29,8 @@ MARGIN_COLUMNS: Final[tuple[tuple[str, str, float], ...]] = (
 )
 """(analysis key, column heading, factor from the key's SI unit to the column's unit)."""
 
+EVENT_TIME_DECIMALS: Final[int] = 3  # [decimal places] of the events' times in s (1 ms)
+
 
 def _cell(value: Any, factor: float = 1.0) -> str:
     if isinstance(value, bool):
@@ -39,6 +42,13 @@ def _cell(value: Any, factor: float = 1.0) -> str:
     else:
         text = str(value)
     return f"<td>{html.escape(text)}</td>"
+
+
+def _time_cell(value: Any) -> str:
+    # One number of decimals down the column (0.559, 1.400), to the millisecond.
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return f"<td>{value:.{EVENT_TIME_DECIMALS}f}</td>"
+    return _cell(value)
 
 
 def render_table(headings: Sequence[str], rows: Sequence[Sequence[str]], table_id: str) -> str:
@@ -72,7 +82,13 @@ def render_events_table(events: Sequence[Mapping[str, Any]]) -> str:
     if "time" in keys:
         keys.remove("time")
         keys.insert(0, "time")
-    rows = [[_cell(event.get(key)) for key in keys] for event in events]
+    rows = [
+        [
+            _time_cell(event[key]) if key == "time" and key in event else _cell(event.get(key))
+            for key in keys
+        ]
+        for event in events
+    ]
     headings = ["time [s]" if key == "time" else key for key in keys]
     return render_table(headings, rows, "events")
 
