@@ -311,3 +311,18 @@ def test_support_region_tells_the_two_margins_apart() -> None:
     assert (com_margin.get_linestyle(), xcom_margin.get_linestyle()) == ("--", ":")
     assert com_margin.get_label().startswith("CoM margin = ")
     assert xcom_margin.get_label().startswith("XCoM margin (margin of stability) = ")
+
+
+def test_joint_torques_legend_stays_off_the_curves() -> None:
+    """Nine legend entries sit under the axes, inside the figure, never over a curve or limit."""
+    times = np.linspace(0.0, 1.0, 11)
+    names = [f"joint_{index}" for index in range(8)]
+    torques = np.outer(times, np.linspace(10.0, 95.0, 8))  # every ratio reaches 0.1 to 0.95
+    figure = plot_joint_torques(times, torques, np.full(8, 100.0), names)
+    renderer = FigureCanvasAgg(figure).get_renderer()
+    figure.draw(renderer)
+    legend = figure.axes[0].get_legend().get_window_extent(renderer)
+    assert len(figure.axes[0].get_legend().get_texts()) == 9
+    assert not legend.overlaps(figure.axes[0].get_window_extent(renderer))
+    assert legend.x0 >= 0.0 and legend.y0 >= 0.0
+    assert legend.x1 <= figure.bbox.width and legend.y1 <= figure.bbox.height

@@ -19,6 +19,8 @@ from poise.report.canvas import DEFAULT_SIZE, create_figure
 from poise.report.palette import COLORS
 
 __all__ = [
+    "TORQUE_LEGEND_COLUMNS",
+    "TORQUE_LEGEND_ROOM",
     "UNLOADED_FORCE",
     "compute_friction_use",
     "plot_contact_forces",
@@ -27,6 +29,8 @@ __all__ = [
 ]
 
 UNLOADED_FORCE: Final[float] = 1e-6  # [N] below it a contact carries no load (no ratio drawn)
+TORQUE_LEGEND_COLUMNS: Final[int] = 3  # columns of the joint torques' legend, under the axes
+TORQUE_LEGEND_ROOM: Final[float] = 0.22  # [figure height] kept under the axes for it
 
 
 def _limit_line(axes: Any) -> None:
@@ -175,5 +179,13 @@ def plot_joint_torques(
     axes.set_ylabel("|τ| / τ_max")
     axes.set_title(title)
     axes.grid(True, alpha=0.3)
-    axes.legend(loc="best", fontsize="x-small", ncol=2)
+    # Below the axes: inside, a legend of up to nine names hides curves or the limit.
+    figure.subplots_adjust(bottom=TORQUE_LEGEND_ROOM)
+    axes.legend(
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.1),
+        fontsize="x-small",
+        ncol=TORQUE_LEGEND_COLUMNS,
+        frameon=False,
+    )
     return figure
