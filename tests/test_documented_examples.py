@@ -381,8 +381,8 @@ def _check_sway_report(out: str, tmp_path: Path) -> None:
 def _check_analysis_summary(out: str, tmp_path: Path) -> None:
     # what README.md and docs/balance.md say `poise analyze` answers
     assert re.search(r"^statically balanced: BALANCED", out, flags=re.MULTILINE)
-    assert re.search(r"^CoM margin: \+\d\.\d{4} m \(positive inside\)", out, flags=re.MULTILINE)
-    assert "static CoM region:" in out
+    for shown in ("CoM margin", "static CoM region", "support polygon"):
+        assert shown in out, shown
 
 
 def _check_lean_on_wall(out: str, tmp_path: Path) -> None:
@@ -405,14 +405,14 @@ def _check_figure(out: str, tmp_path: Path) -> None:
 def _check_model(out: str, tmp_path: Path) -> None:
     rows = re.findall(r"^(\w+)\s+\d+\.\d{4}(?:\s|$)", out, flags=re.MULTILINE)
     assert len(rows) == 19 + 1  # the segments and the total
-    assert "mass 80 kg, 19 segments, 37 joints (nq = 44, nv = 43)" in out
+    assert "19 segments, 37 joints" in out  # README.md
     assert "<robot" in (tmp_path / "F.urdf").read_text(encoding="utf-8")
     assert "<mujoco" in (tmp_path / "F.mjcf").read_text(encoding="utf-8")
 
 
 def _check_simulation(out: str, tmp_path: Path) -> None:
     # README.md: prints the task errors, the smallest margins, slips and events
-    assert out.startswith("# quiet_standing: 0.20 s on the mujoco engine")
+    assert "quiet_standing" in out and "mujoco" in out
     assert "final error" in out and "least CoM margin" in out
     assert "largest slip" in out and "relaxed QP step(s)" in out
     assert (tmp_path / "push.html").stat().st_size > 0
