@@ -148,6 +148,23 @@ def test_the_first_view_shows_a_body_with_raised_arms_whole(
     assert _changed_share(top, np.broadcast_to(BACKGROUND, top.shape)) == 0.0
 
 
+def test_without_webgl_the_page_says_so_and_raises_no_error(
+    browser: webdriver.Chrome, sample_report: tuple[Path, dict[str, Any]], tmp_path: Path
+) -> None:
+    """A browser without WebGL gets a note where the view would be, and no console error."""
+    page = sample_report[0].read_text(encoding="utf-8")
+    no_webgl = "<script>HTMLCanvasElement.prototype.getContext = () => null;</script>"
+    stubbed = tmp_path / "no_webgl.html"
+    stubbed.write_text(page.replace("<head>", "<head>" + no_webgl, 1), encoding="utf-8")
+    browser.get(stubbed.resolve().as_uri())
+    assert _errors(browser) == []
+    note = browser.find_element(By.CSS_SELECTOR, "#poise-viewer .poise-viewer-unavailable")
+    assert note.is_displayed()
+    assert "WebGL is not available in this browser" in note.text
+    assert browser.find_elements(By.CSS_SELECTOR, "#poise-viewer canvas") == []
+    assert browser.find_element(By.ID, "margins").is_displayed()
+
+
 def test_the_console_check_sees_a_script_error(browser: webdriver.Chrome, tmp_path: Path) -> None:
     """A page whose script throws leaves a SEVERE entry, so the check above can fail."""
     page = tmp_path / "broken.html"

@@ -39,6 +39,7 @@ h1 { margin-bottom: 0.2em; } h2 { border-bottom: 1px solid #ddd; padding-bottom:
 .summary { font-size: 1.1em; }
 #poise-viewer canvas { width: 100%; height: 560px; display: block; border: 1px solid #ccc;
        cursor: grab; background: #f7f7fa; }
+.poise-viewer-unavailable { padding: 1em; border: 1px solid #ccc; background: #fff8e5; }
 .poise-controls { display: flex; gap: 1em; align-items: center; margin: 0.5em 0; }
 .poise-controls input[type=range] { flex: 1; }
 .legend span { display: inline-block; margin-right: 1em; font-size: 0.9em; }

@@ -609,7 +609,20 @@
     if (scene.format !== "poise-scene-1") {
       throw new Error("unknown scene format " + scene.format);
     }
-    var viewer = new Viewer(root, scene);
+    var viewer;
+    try {
+      viewer = new Viewer(root, scene);
+    } catch (error) {
+      // No WebGL (disabled, or no GPU nor software renderer): say so in the page,
+      // where the reader looks, instead of leaving an empty box and a console error.
+      var note = document.createElement("p");
+      note.className = "poise-viewer-unavailable";
+      note.textContent = "The 3-D view cannot be drawn here (" + error.message +
+        "); the tables and figures below do not need it.";
+      root.replaceChildren(note);
+      window.poiseViewer = { unavailable: error.message };
+      return;
+    }
     window.poiseViewer = {
       setFrame: function (index) { viewer.setFrame(index); },
       frame: function () { return viewer.frame; },
