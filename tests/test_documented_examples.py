@@ -226,18 +226,14 @@ def _documented_signatures(block: Block) -> Iterator[tuple[str, ast.arguments]]:
         yield match.group(1), function.args
 
 
-def _resolve(dotted: str) -> Callable[..., Any]:
-    module_name, _, name = dotted.rpartition(".")
-    function: Callable[..., Any] = getattr(importlib.import_module(module_name), name)
-    return function
-
-
 @pytest.mark.parametrize("block", SIGNATURE_BLOCKS, ids=lambda block: block.where)
 def test_documented_signatures_are_the_code(block: Block) -> None:
     """Each listed signature has the code's parameters, kinds and default values, in order."""
     count = 0
     for dotted, arguments in _documented_signatures(block):
-        actual = inspect.signature(_resolve(dotted)).parameters
+        function = _resolve_dotted(dotted)
+        assert callable(function), dotted
+        actual = inspect.signature(function).parameters
         documented: list[tuple[str, str, Any]] = []
         positional = arguments.posonlyargs + arguments.args
         offset = len(positional) - len(arguments.defaults)
@@ -264,6 +260,47 @@ def test_documented_signatures_are_the_code(block: Block) -> None:
         assert documented == code, f"{block.where}: {dotted}"
         count += 1
     assert count >= 1
+
+
+def _resolve_dotted(dotted: str) -> object:
+    """Return the object ``poise.a.b.c`` names: the longest importable module, then attributes."""
+    parts = dotted.split(".")
+    for count in range(len(parts), 0, -1):
+        try:
+            found: object = importlib.import_module(".".join(parts[:count]))
+        except ImportError:
+            continue
+        for part in parts[count:]:
+            found = getattr(found, part)
+        return found
+    raise ImportError(dotted)
+
+
+def test_quoted_poise_names_exist() -> None:
+    """Every ``poise.…`` name quoted in the pages is a module or an attribute of the code."""
+    missing: list[str] = []
+    quoted = 0
+    for page in PAGES:
+        for code in re.findall(r"`([^`]+)`", page.read_text(encoding="utf-8")):
+            for dotted in re.findall(r"\bpoise(?:\.\w+)+", code):
+                quoted += 1
+                try:
+                    _resolve_dotted(dotted)
+                except (ImportError, AttributeError):
+                    missing.append(f"{page.name}: {dotted}")
+    assert missing == []
+    assert quoted >= 50
+
+
+def test_quoted_repository_paths_exist() -> None:
+    """Every repository path a page quotes (``src/…``, ``tests/…``, ``bench/…``, …) exists."""
+    quoted = 0
+    for page in PAGES:
+        text = page.read_text(encoding="utf-8")
+        for path in re.findall(r"`((?:src|tests|bench|examples|docs)/[^`\s]*)`", text):
+            assert list(REPOSITORY.glob(path.rstrip("/"))), f"{page.name}: `{path}` is not there"
+            quoted += 1
+    assert quoted >= 20
 
 
 # ---------------------------------------------------------------------------
