@@ -141,10 +141,16 @@ def _check_number(value: Any, literal: str, where: str) -> None:
 def _check_stated(value: Any, stated: str, where: str) -> None:
     """Check ``value`` against a comment's ``→ …`` statement."""
     if stated.startswith("shape "):
-        expected_shape = ast.literal_eval(stated.removeprefix("shape "))
-        assert np.shape(value) == expected_shape, (
-            f"{where}: the page says shape {expected_shape}, the code gives {np.shape(value)}"
-        )
+        # a letter (``k``) stands for any length
+        shape = ast.parse(stated.removeprefix("shape "), mode="eval").body
+        assert isinstance(shape, ast.Tuple), f"{where}: write shape (…)"
+        actual = np.shape(value)
+        assert len(actual) == len(shape.elts), f"{where}: {stated}, the code gives {actual}"
+        for length, element in zip(actual, shape.elts, strict=True):
+            if not isinstance(element, ast.Name):
+                assert length == ast.literal_eval(element), (
+                    f"{where}: the page says {stated}, the code gives {actual}"
+                )
         return
     tree = ast.parse(stated, mode="eval").body
     if isinstance(tree, ast.Tuple):
