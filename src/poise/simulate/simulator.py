@@ -39,8 +39,6 @@ from poise.control.result import ControlStepResult
 from poise.errors import (
     ContactError,
     GeometryError,
-    ModelError,
-    ShapeError,
     SimulationError,
     SolverError,
 )
@@ -49,6 +47,7 @@ from poise.simulate.engines.base import Engine, EngineStep
 from poise.simulate.events import Event, EventDetector, EventKind
 from poise.simulate.ideal import integrate_ideal_unchecked
 from poise.simulate.record import TrajectoryRecord, TrajectoryRecorder
+from poise.simulate.state_checks import check_initial_state
 
 __all__ = [
     "DEFAULT_RECORD_PERIOD",
@@ -57,7 +56,6 @@ __all__ = [
     "MAXIMUM_TIME_STEP",
     "MAX_SPEED",
     "MINIMUM_TIME_STEP",
-    "NORMALIZATION_TOLERANCE",
     "ExternalWrenches",
     "SimulationResult",
     "SimulationTiming",
@@ -70,7 +68,6 @@ MAX_SPEED: Final[float] = 100.0  # [m/s or rad/s] beyond this a coordinate has d
 MINIMUM_TIME_STEP: Final[float] = 1e-4  # [s]
 MAXIMUM_TIME_STEP: Final[float] = 1e-2  # [s]
 DEFAULT_RECORD_PERIOD: Final[float] = 1e-2  # [s], 100 samples per second
-NORMALIZATION_TOLERANCE: Final[float] = 1e-6  # [-], |‖quaternion‖ − 1| allowed in q at the start
 EVENT_KINDS: Final[tuple[str, ...]] = get_args(EventKind)
 
 ExternalWrenches = Callable[[float, ControlStepResult], Mapping[str, np.ndarray]]
@@ -205,40 +202,6 @@ def _check_wrenches(applied: object, model: pin.Model, time: float) -> Mapping[s
             )
         checked[frame] = values
     return checked
-
-
-def _check_initial_state(model: pin.Model, q: np.ndarray, v: np.ndarray) -> None:
-    """Raise unless ``(q, ν)`` is a finite, normalised state of ``model`` (checked once)."""
-    if q.shape != (model.nq,):
-        raise ShapeError(
-            f"configuration must have shape ({model.nq},), got {q.shape}; pass q in "
-            "Pinocchio's order (free-flyer position, quaternion x y z w, joints)"
-        )
-    if v.shape != (model.nv,):
-        raise ShapeError(f"velocity must have shape ({model.nv},), got {v.shape}")
-    for name, values in (("configuration", q), ("velocity", v)):
-        bad = np.flatnonzero(~np.isfinite(values))
-        if bad.size:
-            raise ShapeError(
-                f"{name} must be finite, got {values[bad[0]]} at index {int(bad[0])}; "
-                "remove NaN or inf"
-            )
-    if not pin.isNormalized(model, q, NORMALIZATION_TOLERANCE):
-        ends = [
-            (model.names[joint.id], joint.idx_q + joint.nq)
-            for joint in model.joints
-            if joint.nq == joint.nv + 1  # a quaternion last: free flyer (7, 6), spherical (4, 3)
-        ]
-        norms = [
-            f"configuration[{end - 4}:{end}] (joint {joint!r}) has norm "
-            f"{np.linalg.norm(q[end - 4 : end]):.6g}"
-            for joint, end in ends
-            if abs(np.linalg.norm(q[end - 4 : end]) - 1.0) > NORMALIZATION_TOLERANCE
-        ]
-        raise ModelError(
-            f"configuration must hold unit quaternions (x y z w), but {', '.join(norms) or 'it'}"
-            "; normalise it with pinocchio.normalize(model, q)"
-        )
 
 
 def _check_state(q: np.ndarray, v: np.ndarray, time: float) -> None:
@@ -422,7 +385,7 @@ def simulate(
     model = controller.model
     q = np.array(configuration, dtype=float)
     v = np.zeros(model.nv) if velocity is None else np.array(velocity, dtype=float)
-    _check_initial_state(model, q, v)
+    check_initial_state(model, q, v)
     _check_state(q, v, 0.0)
     data = model.createData()
     steps = round(duration / time_step)

@@ -26,7 +26,7 @@ from typing import Final, Protocol, runtime_checkable
 
 import numpy as np
 
-from poise.errors import ContactError, ShapeError, SimulationError
+from poise.errors import ContactError, ModelError, ShapeError, SimulationError
 from poise.model.mannequin import Mannequin
 from poise.simulate.engines.environment import Plane, ground_plane
 from poise.simulate.engines.points import ContactPoint, compute_site_contact_points
@@ -178,7 +178,10 @@ class Engine(Protocol):
 
 def check_time_step(dt: float) -> float:
     """Return ``dt`` as a float; raise :class:`SimulationError` unless it is in (0, 0.1] s."""
-    value = float(dt)
+    try:
+        value = float(dt)
+    except (TypeError, ValueError):
+        value = float("nan")
     if not (np.isfinite(value) and 0.0 < value <= 0.1):
         raise SimulationError(
             f"dt must be a time step in (0, 0.1] s, got {dt!r}; use 1e-3 for 1 kHz"
@@ -223,16 +226,34 @@ def check_contact_setup(
 
     No ``planes`` is the ground plane of Coulomb coefficient ``mu``; no
     ``contact_points`` is :func:`compute_site_contact_points` of the mannequin.
-    Raise :class:`ContactError` on an empty list of planes.
+    Raise :class:`ModelError` for a mannequin that is not one, :class:`ContactError`
+    on an empty list of planes or an item that is not a Plane or a ContactPoint.
     """
+    if not isinstance(mannequin, Mannequin):
+        raise ModelError(
+            f"mannequin must be a poise Mannequin, got {type(mannequin).__name__}; build one "
+            "with build_mannequin() or build_box()"
+        )
     plane_tuple = tuple(planes) if planes is not None else (ground_plane(mu),)
     if not plane_tuple:
         raise ContactError("planes must hold at least one Plane, got none")
+    for index, plane in enumerate(plane_tuple):
+        if not isinstance(plane, Plane):
+            raise ContactError(
+                f"planes[{index}] must be a Plane, got {type(plane).__name__}; build it with "
+                "Plane(point, normal, mu) or ground_plane(mu)"
+            )
     points = (
         tuple(contact_points)
         if contact_points is not None
         else compute_site_contact_points(mannequin)
     )
+    for index, point in enumerate(points):
+        if not isinstance(point, ContactPoint):
+            raise ContactError(
+                f"contact_points[{index}] must be a ContactPoint, got {type(point).__name__}; "
+                "build them with compute_site_contact_points(mannequin)"
+            )
     return plane_tuple, points
 
 

@@ -61,6 +61,7 @@ from poise.simulate.engines.base import (
 )
 from poise.simulate.engines.environment import Plane
 from poise.simulate.engines.points import ContactPoint
+from poise.simulate.state_checks import check_unit_quaternions
 
 __all__ = [
     "COLLISION_MODES",
@@ -366,7 +367,11 @@ class MujocoEngine:
 
     def reset(self, q: np.ndarray, v: np.ndarray) -> None:
         """Set the state (Pinocchio's conventions) and the time to zero."""
-        qpos, qvel = self.state_map.to_mujoco(q, v)
+        q_array = np.asarray(q, dtype=float)
+        model_nq = self.mannequin.model.nq
+        if q_array.shape == (model_nq,) and np.all(np.isfinite(q_array)):
+            check_unit_quaternions(self.mannequin.model, q_array)
+        qpos, qvel = self.state_map.to_mujoco(q_array, v)
         check_finite_state(0.0, qpos, qvel, self.name)
         model, data = self._mujoco_model, self._mujoco_data
         mujoco.mj_resetData(model, data)

@@ -64,6 +64,7 @@ from poise.simulate.engines.base import (
 )
 from poise.simulate.engines.environment import CONTACT_DEPTH, Plane
 from poise.simulate.engines.points import ContactPoint
+from poise.simulate.state_checks import check_unit_quaternions
 
 __all__ = [
     "DETECTION_DISTANCE",
@@ -199,6 +200,7 @@ class PinocchioEngine:
                 f"got {q_array.shape} and {v_array.shape}"
             )
         check_finite_state(0.0, q_array, v_array, self.name)
+        check_unit_quaternions(self._model, q_array)
         self._q = np.array(pin.normalize(self._model, q_array))
         self._v = v_array
         self._time = 0.0

@@ -51,6 +51,11 @@ def compute_site_contact_points(
     if sites is None:
         soles = [name for name in ("l_sole", "r_sole") if name in available]
         names = soles if soles else list(available)
+    elif isinstance(sites, str):
+        raise ContactError(
+            f"sites must be a collection of contact-site names, got the string {sites!r}; "
+            f"pass ({sites!r},)"
+        )
     else:
         names = list(sites)
     points: list[ContactPoint] = []
