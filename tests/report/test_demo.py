@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import html
 import json
 from pathlib import Path
 from typing import Any
@@ -60,3 +61,15 @@ def test_demo_files_agree_with_each_other(demo_output: tuple[Path, Any]) -> None
     assert analysis["standing"]["com_margin"] == result.standing_com_margin
     assert analysis["standing"]["statically_balanced"] is True
     assert len(analysis["events"]) == result.events
+
+
+def test_demo_page_states_the_friction_the_motion_used(demo_output: tuple[Path, Any]) -> None:
+    """The echoed scenario gives the μ of the motion, the one its drawn friction cones open at."""
+    folder, _ = demo_output
+    page = (folder / "report.html").read_text(encoding="utf-8")
+    scene = json.loads(page.split('id="poise-scene">', 1)[1].split("</script>", 1)[0])
+    (mu,) = {round(float(np.tan(cone["half_angle"])), 6) for cone in scene["frames"][0]["cones"]}
+    scenario = html.unescape(
+        page.split('id="scenario">Scenario</h2><pre>', 1)[1].split("</pre>")[0]
+    )
+    assert f"# friction mu = {mu:g} at l_sole, r_sole along the motion" in scenario

@@ -125,7 +125,9 @@ def run_demo(output: str | Path, progress: Progress | None = None) -> DemoResult
         analyses=analyses,
         scenario=scenario_path.read_text(encoding="utf-8")
         + f"\n# then reaching (poise.simulate.motions.build_reaching): right hand to "
-        f"{np.round(setup.targets['right_hand'], 3).tolist()} m in {setup.duration:.1f} s\n",
+        f"{np.round(setup.targets['right_hand'], 3).tolist()} m in {setup.duration:.1f} s,\n"
+        f"# friction mu = {DEFAULT_FRICTION:g} at {', '.join(FOOT_SITES)} along the motion "
+        "(its cones, friction use and analyses)\n",
         figures_folder=folder / "figures",
         extra_figures={f"standing_{name}": figure for name, figure in standing_figures.items()},
         title="poise demo: the standard mannequin standing, then reaching",
