@@ -117,8 +117,12 @@ def test_motion_figures_draw_the_record(mannequin: Mannequin, record: Trajectory
     np.testing.assert_allclose(
         footprint, _sole_corners(mannequin, record.configuration[0], "l_sole")
     )
-    margins = _artist(figures["margins"], "margin:CoM margin (support polygon)")
+    margins = _artist(
+        figures["margins"], "margin:CoM margin (support polygon, or static CoM region)"
+    )
     np.testing.assert_allclose(margins.get_ydata(), 50.0)
+    # the simulator measures to the static CoM region when the contacts are not coplanar
+    assert margins.get_label() == "CoM margin (support polygon, or static CoM region)"
     use = _artist(figures["contact_forces"], "friction_use:l_sole").get_ydata()
     half = 0.5 * 75.0 * STANDARD_GRAVITY
     np.testing.assert_allclose(use[:4], 50.0 / (0.5 * half))

@@ -35,6 +35,7 @@ from poise.simulate.record import TrajectoryRecord
 from poise.simulate.simulator import SimulationResult
 
 __all__ = [
+    "COM_MARGIN_LABEL",
     "SCENE_RATE",
     "analyze_motion_frames",
     "build_motion_figures",
@@ -44,6 +45,9 @@ __all__ = [
 ]
 
 SCENE_RATE: Final[float] = 25.0  # [frame/s] of the 3-D timeline
+COM_MARGIN_LABEL: Final[str] = "CoM margin (support polygon, or static CoM region)"
+"""The record's CoM margin is to the support polygon of coplanar contacts, and to the
+static CoM region when they are not (seated on a chair, a hand on a wall)."""
 
 
 def compute_scene_indices(times: np.ndarray, rate: float) -> np.ndarray:
@@ -75,7 +79,7 @@ def build_motion_figures(
         "margins": plot_margins(
             record.time,
             {
-                "CoM margin (support polygon)": record.com_margin,
+                COM_MARGIN_LABEL: record.com_margin,
                 "margin of stability (XCoM)": measures.margin_of_stability,
             },
         ),
