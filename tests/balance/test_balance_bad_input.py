@@ -5,14 +5,17 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pinocchio as pin
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from poise import balance
 from poise.balance.analyze import analyze
 from poise.contact import Contact, Stance
 from poise.errors import ModelError, ShapeError
+from poise.model import build_mannequin
+from poise.model.mannequin import Mannequin
 
 MASS = 70.0  # [kg]
 COM = (0.0, 0.0, 0.9)  # [m]
@@ -87,3 +90,64 @@ def test_analyze_explains_a_com_below_the_contacts() -> None:
     """With the default leg length and a CoM below the feet, the error says to pass leg_length."""
     with pytest.raises(ModelError, match="pass leg_length"):
         analyze(_feet(), MASS, [0.0, 0.0, -1.0], com_velocity=[0.0, 0.0, 0.0])
+
+
+@pytest.fixture(scope="module")
+def mannequin() -> Mannequin:
+    """A 1.75 m, 75 kg male mannequin."""
+    return build_mannequin(1.75, 75.0, "male")
+
+
+def _soles(mannequin: Mannequin) -> Stance:
+    return Stance([Contact.at_site(mannequin, site, 0.8) for site in ("l_sole", "r_sole")])
+
+
+@settings(max_examples=10)
+@given(scale=st.one_of(st.just(0.0), st.floats(0.0, 0.99), st.floats(1.01, 10.0)))
+def test_mannequin_functions_refuse_a_quaternion_that_is_not_unit(
+    mannequin: Mannequin, scale: float
+) -> None:
+    """A free-flyer quaternion of norm ≠ 1 is a ModelError naming q[3:7], not a silent answer."""
+    q = np.array(mannequin.posture("standing"))
+    q[3:7] = pin.Quaternion(pin.utils.rpyToMatrix(0.0, 0.0, 0.5)).coeffs() * scale
+    stance = _soles(mannequin)
+    match = r"\[3:7\] \(joint 'humanoid_root'\) has norm"
+    with pytest.raises(ModelError, match=match):
+        analyze(stance, mannequin=mannequin, configuration=q)
+    with pytest.raises(ModelError, match=match):
+        balance.compute_generalized_zmp_wrench(mannequin, q)
+    with pytest.raises(ModelError, match=match):
+        balance.compute_admissible_perturbation_set(mannequin, stance, q)
+    with pytest.raises(ModelError, match=match):
+        balance.compute_force_capability(mannequin, q, stance, "r_grasp", [1.0, 0.0, 0.0])
+
+
+def test_a_non_finite_configuration_names_its_index(mannequin: Mannequin) -> None:
+    """A NaN in q is reported with its index."""
+    q = np.array(mannequin.posture("standing"))
+    q[9] = math.nan
+    with pytest.raises(ShapeError, match="q must be finite, got nan at index 9"):
+        balance.compute_generalized_zmp_wrench(mannequin, q)
+
+
+def test_a_mannequin_that_is_not_one_is_named() -> None:
+    """compute_generalized_zmp_wrench(None, q) is a ModelError, not an AttributeError."""
+    with pytest.raises(ModelError, match="mannequin must be a Mannequin"):
+        balance.compute_generalized_zmp_wrench(None, np.zeros(7))
+
+
+def test_a_non_finite_torque_limit_is_shown(mannequin: Mannequin) -> None:
+    """torque_limits with a NaN names the entry and its index."""
+    limits = np.ones(mannequin.nv - 6)
+    limits[4] = math.nan
+    with pytest.raises(
+        ModelError, match="torque_limits must have entries ≥ 0 N·m, got nan at index 4"
+    ):
+        balance.compute_force_capability(
+            mannequin,
+            mannequin.posture("standing"),
+            _soles(mannequin),
+            "r_grasp",
+            [1.0, 0.0, 0.0],
+            torque_limits=limits,
+        )

@@ -26,6 +26,7 @@ from typing import Any, Final
 import numpy as np
 import pinocchio as pin
 
+from poise.balance._configuration import as_configuration
 from poise.balance.cop import MINIMUM_NORMAL_FORCE, compute_cop, compute_total_wrench
 from poise.balance.energy import compute_energy_margin
 from poise.balance.force_distribution import solve_force_distribution
@@ -130,7 +131,7 @@ def analyze(
             )
         if configuration is None:
             raise ModelError("configuration must be given with a mannequin; pass q (nq,)")
-        q = _vector(configuration, "configuration", model.nq)
+        q = as_configuration(model, configuration)
         v = np.zeros(model.nv) if velocity is None else _vector(velocity, "velocity", model.nv)
         a = (
             np.zeros(model.nv)

@@ -35,6 +35,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
+from poise.balance._configuration import as_configuration
 from poise.balance._result_arrays import freeze_array_fields
 from poise.balance.cop import compute_cop
 from poise.balance.zmp import compute_contact_wrench_from_motion
@@ -95,6 +96,7 @@ def compute_fri(
             "give the sole polygon in the sole frame's (x, y) coordinates"
         )
     work = model.createData() if data is None else data
+    configuration = as_configuration(model, configuration)
     wrench, com = compute_contact_wrench_from_motion(
         model, configuration, velocity, acceleration, work
     )

@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 
+from poise.balance._configuration import as_configuration
 from poise.balance._robustness_inputs import as_direction, as_point
 from poise.balance.force_capability import ForceCapability, max_external_force
 from poise.balance.limiting_factor import CAPABILITY_TOLERANCE, LimitingFactor, is_same_magnitude
@@ -88,7 +89,7 @@ def compute_force_capability(
     """
     model = mannequin.model
     data = mannequin.create_data()
-    configuration = np.array(q, dtype=float)
+    configuration = as_configuration(model, q, "q")
     heading = as_direction(direction, "direction")
     body_frame = resolve_frame(mannequin, frame)
     kinematics = build_stance_kinematics(mannequin, configuration, stance, data=data)
@@ -126,10 +127,16 @@ def _torque_limits(mannequin: Any, torque_limits: Any) -> np.ndarray:
     limits = np.array(
         mannequin.torque_limits if torque_limits is None else torque_limits, dtype=float
     )
-    if limits.shape != (expected,) or not np.all(limits >= 0.0):
+    if limits.shape != (expected,):
         raise ModelError(
             f"torque_limits must have shape ({expected},) with entries ≥ 0 N·m, "
             f"got shape {limits.shape}; give one bound per actuated joint in v order"
+        )
+    if not np.all(limits >= 0.0):  # also false at a nan
+        bad = int(np.flatnonzero(~(limits >= 0.0))[0])
+        raise ModelError(
+            f"torque_limits must have entries ≥ 0 N·m, got {limits[bad]} at index {bad}; give "
+            "one bound per actuated joint in v order"
         )
     order = np.argsort([joint.idx_v for joint in mannequin.joints])
     return limits if torque_limits is not None else limits[order]

@@ -34,6 +34,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
+from poise.balance._configuration import as_configuration
 from poise.balance._result_arrays import freeze_array_fields
 from poise.balance.residual_radius import ResidualRadius, compute_residual_radius
 from poise.contact.frame import compute_wrench_rotation, compute_wrench_transport
@@ -57,6 +58,16 @@ def _vector(value: Any, size: int, name: str) -> np.ndarray:
     return array
 
 
+def _model_of(mannequin: Any) -> pin.Model:
+    model = getattr(mannequin, "model", None)
+    if not isinstance(model, pin.Model):
+        raise ModelError(
+            f"mannequin must be a Mannequin (with a Pinocchio .model), got "
+            f"{type(mannequin).__name__}; build one with poise.build_mannequin"
+        )
+    return model
+
+
 def compute_generalized_zmp_wrench(
     mannequin: Any, q: Any, v: Any = None, a: Any = None
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -66,13 +77,13 @@ def compute_generalized_zmp_wrench(
     that the contacts must supply; it is rotated to world axes and moved to the CoM.
     At rest it is :math:`(0, 0, m g, 0, 0, 0)`.
     """
-    model = mannequin.model
+    model = _model_of(mannequin)
     if not (model.njoints > 1 and model.joints[1].shortname() == "JointModelFreeFlyer"):
         raise ModelError(
             "mannequin must have a free-flyer root to project on P_u; got a fixed base"
         )
     data = mannequin.create_data()
-    configuration = _vector(q, model.nq, "q")
+    configuration = as_configuration(model, q, "q")
     velocity = _vector(v, model.nv, "v")
     acceleration = _vector(a, model.nv, "a")
     generalized = pin.rnea(model, data, configuration, velocity, acceleration)
@@ -129,6 +140,7 @@ def compute_admissible_perturbation_set(
     approximation: str = "inner",
 ) -> AdmissiblePerturbationSet:
     """Return the admissible perturbation set (3.48) of an attached ``stance`` at ``(q, v, a)``."""
+    q = as_configuration(_model_of(mannequin), q, "q")
     kinematics = build_stance_kinematics(mannequin, q, stance, v)
     wrench, com = compute_generalized_zmp_wrench(mannequin, q, v, a)
     cone = kinematics.stance.contact_wrench_cone(com, edges, approximation)
