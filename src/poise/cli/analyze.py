@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from poise.balance.report import BalanceReport
+from poise.cli.options import FIGURE_SUFFIXES, output_file
 from poise.scenario.analysis import analyze_scenario
 from poise.scenario.build import BuiltScenario, build_scenario
 from poise.scenario.load import load_scenario
@@ -28,11 +29,14 @@ def register(subparsers: Any) -> None:
     parser.add_argument("scenario", type=Path, help="a scenario file (YAML, version 1)")
     parser.add_argument("--json", action="store_true", help="print the report as JSON")
     parser.add_argument(
-        "--figure", type=Path, metavar="F.png", help="draw the regions and points to a PNG file"
+        "--figure",
+        type=output_file(FIGURE_SUFFIXES),
+        metavar="F.png",
+        help="draw the regions and points to a PNG file",
     )
     parser.add_argument(
         "--report",
-        type=Path,
+        type=output_file((".html", ".htm")),
         metavar="F.html",
         help="write a self-contained HTML report (3-D view, figures, tables) to F.html",
     )

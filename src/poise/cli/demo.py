@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any, Final
 
 from poise.cli.model import format_segment_table, write_files
+from poise.cli.options import output_directory
 from poise.model import build_mannequin
 
 __all__ = ["DEFAULT_OUTPUT", "STANDARD_MASS", "STANDARD_SEX", "STANDARD_STATURE", "register", "run"]
@@ -32,7 +33,7 @@ def register(subparsers: Any) -> None:
     )
     parser.add_argument(
         "--output",
-        type=Path,
+        type=output_directory,
         default=DEFAULT_OUTPUT,
         metavar="DIR",
         help=f"output directory (default {DEFAULT_OUTPUT})",

@@ -45,6 +45,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     except PoiseError as error:
         print(f"poise {args.command}: error: {error}", file=sys.stderr)
         return 2
+    except OSError as error:
+        # A file that cannot be read or written (permissions, a full disk, a path
+        # that changed since the options were checked): one line, no traceback.
+        where = f" {str(error.filename)!r}" if error.filename is not None else ""
+        print(
+            f"poise {args.command}: error: cannot access{where}: {error.strerror or error}; "
+            "check the path and its permissions",
+            file=sys.stderr,
+        )
+        return 2
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 from typing import Any
 
+from poise.cli.options import output_file
 from poise.model import Mannequin, build_mannequin, export_mjcf, export_urdf
 from poise.model.anthropometry import SEXES
 
@@ -27,8 +28,12 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--stature", type=float, default=1.75, help="stature [m] (default 1.75)")
     parser.add_argument("--mass", type=float, default=75.0, help="body mass [kg] (default 75)")
     parser.add_argument("--sex", choices=SEXES, default="male", help="de Leva reference subject")
-    parser.add_argument("--urdf", type=Path, metavar="F", help="write the URDF to F")
-    parser.add_argument("--mjcf", type=Path, metavar="F", help="write the MJCF to F")
+    parser.add_argument(
+        "--urdf", type=output_file((".urdf", ".xml")), metavar="F", help="write the URDF to F"
+    )
+    parser.add_argument(
+        "--mjcf", type=output_file((".mjcf", ".xml")), metavar="F", help="write the MJCF to F"
+    )
     parser.add_argument("--json", action="store_true", help="print the table as JSON")
     parser.set_defaults(func=run)
 

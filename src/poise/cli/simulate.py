@@ -10,6 +10,7 @@ from typing import Any, Final
 
 import numpy as np
 
+from poise.cli.options import output_directory, output_file, positive_number
 from poise.scenario.simulation import SIMULATION_SCENARIOS
 
 __all__ = ["ENGINES", "MOTIONS", "register", "run"]
@@ -40,12 +41,16 @@ def register(subparsers: Any) -> None:
     parser.add_argument(
         "--engine", choices=ENGINES, default=None, help="default: the scenario's, else ideal"
     )
-    parser.add_argument("--duration", type=float, default=None, metavar="S", help="[s]")
-    parser.add_argument("--out", type=Path, default=None, metavar="DIR", help="write the record")
+    parser.add_argument(
+        "--duration", type=positive_number("s"), default=None, metavar="S", help="[s], > 0"
+    )
+    parser.add_argument(
+        "--out", type=output_directory, default=None, metavar="DIR", help="write the record"
+    )
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
     parser.add_argument(
         "--report",
-        type=Path,
+        type=output_file((".html", ".htm")),
         metavar="F.html",
         help="write a self-contained HTML report (3-D timeline, figures, tables) to F.html",
     )
@@ -53,6 +58,9 @@ def register(subparsers: Any) -> None:
 
 
 def _progress(fraction: float) -> None:
+    """Redraw the progress bar on a terminal; draw nothing into a log or a pipe."""
+    if not sys.stderr.isatty():
+        return
     filled = round(PROGRESS_WIDTH * fraction)
     bar = "#" * filled + "-" * (PROGRESS_WIDTH - filled)
     sys.stderr.write(f"\r[{bar}] {100 * fraction:3.0f}%")

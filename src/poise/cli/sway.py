@@ -8,6 +8,7 @@ import math
 from pathlib import Path
 from typing import Any
 
+from poise.cli.options import output_directory, output_file, positive_number
 from poise.posturography.conditioning import detrend_cop, lowpass_recording, resample_recording
 from poise.posturography.cop import (
     DEFAULT_FORCE_THRESHOLD,
@@ -44,20 +45,33 @@ def register(subparsers: Any) -> None:
         "--window", type=float, nargs=2, metavar=("T0", "T1"), help="analyse T0 <= t <= T1 [s]"
     )
     parser.add_argument("--json", action="store_true", help="print the measures as JSON")
-    parser.add_argument("--report", type=Path, metavar="F.html", help="write an HTML report")
-    parser.add_argument("--figures", type=Path, metavar="DIR", help="write the PNG figures")
+    parser.add_argument(
+        "--report",
+        type=output_file((".html", ".htm")),
+        metavar="F.html",
+        help="write an HTML report",
+    )
+    parser.add_argument(
+        "--figures", type=output_directory, metavar="DIR", help="write the PNG figures"
+    )
     parser.add_argument(
         "--threshold",
-        type=float,
+        type=positive_number("N"),
         default=DEFAULT_FORCE_THRESHOLD,
         help=f"load [N] below which the CoP is undefined (default {DEFAULT_FORCE_THRESHOLD})",
     )
-    parser.add_argument("--lowpass", type=float, metavar="HZ", help="zero-phase low-pass [Hz]")
-    parser.add_argument("--resample", type=float, metavar="HZ", help="resample to this rate [Hz]")
+    parser.add_argument(
+        "--lowpass", type=positive_number("Hz"), metavar="HZ", help="zero-phase low-pass [Hz]"
+    )
+    parser.add_argument(
+        "--resample", type=positive_number("Hz"), metavar="HZ", help="resample to this rate [Hz]"
+    )
     parser.add_argument("--detrend", choices=("constant", "linear"), help="remove a trend")
     parser.add_argument("--ap-axis", choices=("x", "y"), default="y", help="lab axis that is AP")
     text = parser.add_argument_group("text exports (CSV/TSV)")
-    text.add_argument("--rate", type=float, help="sampling rate [Hz] if there is no time column")
+    text.add_argument(
+        "--rate", type=positive_number("Hz"), help="sampling rate [Hz] if there is no time column"
+    )
     text.add_argument("--columns", help="force and moment columns, default Fx,Fy,Fz,Mx,My,Mz")
     text.add_argument("--time-column", default="time", help="time column name (default time)")
     text.add_argument("--moment-unit", default="N.m", help="unit of the moments (default N.m)")

@@ -19,6 +19,7 @@ from poise.contact.contact import Contact
 from poise.contact.kinematics import build_stance_kinematics
 from poise.contact.stance import Stance
 from poise.errors import ContactError, ModelError, ScenarioError
+from poise.scenario.document import locate_error
 from poise.scenario.schema import ContactDescription, MannequinBody, PointMassBody, Scenario
 
 __all__ = ["BuiltScenario", "build_contact", "build_scenario"]
@@ -119,7 +120,20 @@ def _friction_options(scenario: Scenario) -> dict[str, Any]:
 
 
 def build_scenario(scenario: Scenario) -> BuiltScenario:
-    """Build the body, configuration and stances of ``scenario`` (see the module)."""
+    """Build the body, configuration and stances of ``scenario`` (see the module).
+
+    Errors name the field and, for a scenario read from a file, its line.
+    """
+    try:
+        return _build_scenario(scenario)
+    except ScenarioError as error:
+        located = locate_error(error, scenario.source, scenario.lines)
+        if located == str(error):
+            raise
+        raise ScenarioError(located) from error
+
+
+def _build_scenario(scenario: Scenario) -> BuiltScenario:
     body = scenario.body
     mannequin: Any | None = None
     configuration: np.ndarray | None = None

@@ -17,6 +17,7 @@ from typing import Any, Final
 from poise.errors import ScenarioError
 
 __all__ = [
+    "LONGEST_RECEIVED",
     "MINIMUM_NORMAL_NORM",
     "check_keys",
     "fail",
@@ -32,11 +33,20 @@ __all__ = [
 ]
 
 MINIMUM_NORMAL_NORM: Final[float] = 1e-9  # [-], below this a normal counts as zero
+LONGEST_RECEIVED: Final[int] = 120  # [characters] of a received value quoted in an error
+
+
+def _quote(received: Any) -> str:
+    """Return ``repr(received)``, cut to :data:`LONGEST_RECEIVED` characters (one line)."""
+    text = repr(received)
+    if len(text) <= LONGEST_RECEIVED:
+        return text
+    return f"{text[: LONGEST_RECEIVED - 20]}... ({len(text)} characters)"
 
 
 def fail(path: str, expected: str, received: Any, fix: str) -> ScenarioError:
     """Return the error for field ``path``: what was expected, what came, how to fix it."""
-    return ScenarioError(f"{path} must be {expected}, got {received!r}; {fix}")
+    return ScenarioError(f"{path} must be {expected}, got {_quote(received)}; {fix}")
 
 
 def check_keys(mapping: Mapping[str, Any], path: str, accepted: Sequence[str]) -> None:

@@ -12,9 +12,8 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from poise.errors import ScenarioError
+from poise.scenario.document import locate_error, read_document
 from poise.scenario.fields import (
     check_keys,
     fail,
@@ -41,7 +40,10 @@ from poise.scenario.schema import (
 )
 from poise.scenario.sections import CORE_SECTIONS, SECTION_READERS
 
-__all__ = ["load_scenario", "parse_scenario"]
+__all__ = ["SCENARIO_SUFFIXES", "load_scenario", "parse_scenario"]
+
+SCENARIO_SUFFIXES = (".yaml", ".yml")
+"""Suffixes of scenario files."""
 
 SEXES = ("male", "female")
 
@@ -57,8 +59,18 @@ _CONTACT_FIELDS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
 
 
 def load_scenario(path: str | Path) -> Scenario:
-    """Read and validate the scenario file at ``path``."""
+    """Read and validate the scenario file at ``path`` (a ``.yaml`` or ``.yml`` file).
+
+    Errors in a field are prefixed by the file and the field's line,
+    ``scenario.yaml, line 7: contacts[0].mu must be a number >= 0, got -0.2; ...``.
+    """
     file_path = Path(path)
+    if file_path.suffix.lower() not in SCENARIO_SUFFIXES and not file_path.is_dir():
+        raise ScenarioError(
+            f"scenario path must name a YAML file ending in .yaml or .yml, got "
+            f"{str(file_path)!r}; give a scenario file (force-plate recordings go to "
+            "`poise sway`)"
+        )
     try:
         text = file_path.read_text(encoding="utf-8")
     except OSError as error:
@@ -66,17 +78,27 @@ def load_scenario(path: str | Path) -> Scenario:
             f"scenario path must name a readable file, got {str(file_path)!r} ({error.strerror}); "
             "check the path"
         ) from error
+    document, lines = read_document(text, file_path)
+    return parse_scenario(document, source=file_path, lines=lines)
+
+
+def parse_scenario(
+    document: Any, source: Path | None = None, lines: Mapping[str, int] | None = None
+) -> Scenario:
+    """Validate a parsed YAML document and return the scenario it describes.
+
+    ``lines`` (field path -> line in ``source``) locates the errors in the file.
+    """
     try:
-        document = yaml.safe_load(text)
-    except yaml.YAMLError as error:
-        raise ScenarioError(
-            f"scenario file {str(file_path)!r} must be valid YAML, got a syntax error: {error}"
-        ) from error
-    return parse_scenario(document, source=file_path)
+        return _parse_scenario(document, source, lines or {})
+    except ScenarioError as error:
+        located = locate_error(error, source, lines or {})
+        if located == str(error):
+            raise
+        raise ScenarioError(located) from error
 
 
-def parse_scenario(document: Any, source: Path | None = None) -> Scenario:
-    """Validate a parsed YAML document and return the scenario it describes."""
+def _parse_scenario(document: Any, source: Path | None, lines: Mapping[str, int]) -> Scenario:
     top = read_mapping(document, "scenario", "a mapping with keys version, body, contacts")
     accepted = (*CORE_SECTIONS, *SECTION_READERS)
     for key in top:
@@ -121,6 +143,7 @@ def parse_scenario(document: Any, source: Path | None = None) -> Scenario:
         friction=friction,
         sections=sections,
         source=source,
+        lines=lines,
     )
 
 

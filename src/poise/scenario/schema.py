@@ -180,6 +180,8 @@ class Scenario:
     friction: FrictionDescription = field(default_factory=FrictionDescription)
     sections: Mapping[str, Any] = field(default_factory=dict)
     source: Path | None = None
+    lines: Mapping[str, int] = field(default_factory=dict, compare=False, repr=False)
+    """Line (from 1) of each field in the source file, by field path (``contacts[0].mu``)."""
 
     def __post_init__(self) -> None:
         if self.version not in SCENARIO_VERSIONS:
@@ -190,3 +192,4 @@ class Scenario:
         if not self.contacts:
             raise ScenarioError("contacts must list at least one contact, got none; add one")
         object.__setattr__(self, "sections", MappingProxyType(dict(self.sections)))
+        object.__setattr__(self, "lines", MappingProxyType(dict(self.lines)))

@@ -17,6 +17,7 @@ recoverable impulse of :mod:`poise.simulate.push_recovery`.
 from __future__ import annotations
 
 import importlib
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -38,6 +39,7 @@ from poise.control.tasks.posture_task import PostureTask
 from poise.control.tasks.task import Task
 from poise.errors import ModelError, ScenarioError, ShapeError
 from poise.scenario.build import BuiltScenario, build_scenario
+from poise.scenario.document import locate_error
 from poise.scenario.load import load_scenario
 from poise.scenario.schema import Scenario
 from poise.scenario.simulation_sections import (
@@ -309,7 +311,10 @@ def build_simulation(
     engine: str | None = None,
     duration: float | None = None,
 ) -> SimulationPlan:
-    """Return the plan of a scenario's simulation (module docstring); options override it."""
+    """Return the plan of a scenario's simulation (module docstring); options override it.
+
+    Errors name the field and, for a scenario read from a file, its line.
+    """
     name = "scenario"
     if isinstance(scenario, (str, Path)):
         path = resolve_scenario(scenario)
@@ -319,6 +324,44 @@ def build_simulation(
     parsed = built.scenario
     if parsed.source is not None:
         name = parsed.source.stem
+    if duration is not None and not (math.isfinite(duration) and duration > 0.0):
+        raise ScenarioError(
+            f"duration must be a number of seconds > 0, got {duration!r}; give a positive "
+            "duration, or None for the scenario's"
+        )
+    try:
+        return _plan_simulation(built, name, engine, duration)
+    except ScenarioError as error:
+        located = locate_error(error, parsed.source, parsed.lines)
+        if located == str(error):
+            raise
+        raise ScenarioError(located) from error
+
+
+def _check_recovery(
+    recovery: RecoveryDescription | None, pushes: tuple[Push, ...], duration: float
+) -> None:
+    """Raise unless the recovery bisection has a push that ends within the simulation."""
+    if recovery is None:
+        return
+    if not pushes:
+        raise ScenarioError(
+            "recovery needs perturbations: a push whose direction, frame, start and "
+            "duration the bisection keeps, got none; add a push"
+        )
+    end = pushes[0].start + pushes[0].duration  # [s]
+    if not duration > end:
+        raise ScenarioError(
+            f"duration must be longer than the push of perturbations[0], which ends at "
+            f"{end:g} s, for the recovery bisection to see its effect, got {duration:g} s; "
+            f"simulate longer (e.g. --duration {2.0 * end:g})"
+        )
+
+
+def _plan_simulation(
+    built: BuiltScenario, name: str, engine: str | None, duration: float | None
+) -> SimulationPlan:
+    parsed = built.scenario
     mannequin: Any = built.mannequin
     if mannequin is None or built.configuration is None:
         raise ScenarioError(
@@ -333,8 +376,9 @@ def build_simulation(
             f"{'both' if tasks is not None else 'neither'}; list the controller's tasks or "
             "name a motion builder"
         )
-    total = float(duration if duration is not None else parsed.sections.get("duration", 0.0))
-    total = total or DEFAULT_DURATION
+    total = float(
+        duration if duration is not None else parsed.sections.get("duration", DEFAULT_DURATION)
+    )
     time_step = float(_scenario_section(parsed, "time_step", DEFAULT_TIME_STEP))
     chosen = engine or str(_scenario_section(parsed, "engine", "ideal"))
     pushes_value = _scenario_section(parsed, "perturbations")
@@ -343,6 +387,7 @@ def build_simulation(
         pushes = tuple(_build_push(mannequin, push) for push in pushes_value)
     panel: PanelDescription | None = _scenario_section(parsed, "panel")
     recovery: RecoveryDescription | None = _scenario_section(parsed, "recovery")
+    _check_recovery(recovery, pushes, total)
     if motion is not None:
         builder = _motion_builder(str(motion))
 
@@ -419,11 +464,11 @@ def _overhead_plan(
     posture = getattr(body, "posture", "standing")
     posture_value = posture if isinstance(posture, str) else dict(posture)
     mus = [float(contact.mu) for contact in built.stance.contacts]
-    for site in panel.sites:
+    for index, site in enumerate(panel.sites):
         if site not in mannequin.contact_sites:
             raise ScenarioError(
-                f"panel.sites must name the mannequin's sites {sorted(mannequin.contact_sites)}"
-                f", got {site!r}; check the name"
+                f"panel.sites[{index}] must be one of the mannequin's sites "
+                f"{sorted(mannequin.contact_sites)}, got {site!r}; check the name"
             )
 
     def build_overhead() -> OverheadSetup:
