@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from poise import balance
 from poise.balance.analyze import analyze
 from poise.contact import Contact, Stance
-from poise.errors import ModelError, ShapeError
+from poise.errors import GeometryError, ModelError, ShapeError
 from poise.model import build_mannequin
 from poise.model.mannequin import Mannequin
 
@@ -151,3 +151,10 @@ def test_a_non_finite_torque_limit_is_shown(mannequin: Mannequin) -> None:
             [1.0, 0.0, 0.0],
             torque_limits=limits,
         )
+
+
+@pytest.mark.parametrize("tolerance", [-0.1, math.nan, math.inf])
+def test_a_bad_area_tolerance_is_refused(tolerance: float) -> None:
+    """area_tolerance negative, NaN or inf raises even where the flat-ground path ignores it."""
+    with pytest.raises(GeometryError, match=f"area_tolerance must be .*got {tolerance}"):
+        balance.compute_static_com_region(_feet(), area_tolerance=tolerance)

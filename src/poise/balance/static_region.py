@@ -41,6 +41,7 @@ the contacts, with ``status="unbounded"`` and a warning.
 
 from __future__ import annotations
 
+import math
 import warnings
 import weakref
 from dataclasses import dataclass
@@ -55,7 +56,7 @@ from poise.balance.exact_static_region import (
 )
 from poise.balance.static_equilibrium import StaticEquilibrium, build_static_equilibrium
 from poise.contact.stance import Stance
-from poise.errors import ContactError, ShapeError
+from poise.errors import ContactError, GeometryError, ShapeError
 from poise.geometry.polygon import convex_hull, signed_distance
 from poise.geometry.projection import AREA_TOLERANCE, project_polytope
 
@@ -287,6 +288,13 @@ def compute_static_com_region(
     ``EXACT_REGION_AREA_TOLERANCE`` (exact).
     """
     _check_friction(friction)
+    if area_tolerance is not None and not (
+        isinstance(area_tolerance, (int, float)) and 0.0 <= area_tolerance < math.inf
+    ):
+        raise GeometryError(
+            f"area_tolerance must be a finite relative area gap ≥ 0 or None, got "
+            f"{area_tolerance!r}; use None for the default"
+        )
     cache = _stance_cache(stance)
     key = ("region", friction, edges, approximation, area_tolerance)
     if key in cache:
