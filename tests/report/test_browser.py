@@ -26,6 +26,8 @@ from selenium.webdriver.support.wait import WebDriverWait
 from tests.report.conftest import FRAMES
 
 from poise.model import build_mannequin
+from poise.report.figure_support import plot_support_region
+from poise.report.figure_wrench_sets import plot_force_and_moment_sets
 from poise.report.html import write_report
 from poise.report.scene import build_scene
 
@@ -37,6 +39,9 @@ MOVED_SHARE = 0.002  # two timeline positions differ on at least 0.2 % of the pi
 COLOUR_STEP = 8  # [0-255] a pixel differs when one channel differs by more than this
 BORDER_SHARE = 0.03  # the top 3 % of the canvas rows: nothing may be drawn there at first
 CSS_BORDER = 2  # [pixel] the canvas' border in the page's style, and a pixel of blur
+WIDE_SHOWN_SHARE = 0.9  # a wide figure is shown at 90 % of the page's width or more
+SHOWN_PAGE_WIDTH = 1100  # [pixel] the report's text width in the 1280-pixel window, at least
+SQUARE_REGION = np.array([[-0.1, -0.1], [0.1, -0.1], [0.1, 0.1], [-0.1, 0.1]])
 ARMS_UP = 3.1  # [rad] shoulder flexion of arms raised straight overhead
 
 
@@ -163,6 +168,28 @@ def test_without_webgl_the_page_says_so_and_raises_no_error(
     assert "WebGL is not available in this browser" in note.text
     assert browser.find_elements(By.CSS_SELECTOR, "#poise-viewer canvas") == []
     assert browser.find_element(By.ID, "margins").is_displayed()
+
+
+def test_a_wide_figure_is_shown_near_its_own_size(
+    browser: webdriver.Chrome, tmp_path: Path
+) -> None:
+    """The two-panel force and moment sets span the figures' row, not half of it."""
+    signs = np.array(np.meshgrid(*[[-1.0, 1.0]] * 6, indexing="ij")).reshape(6, -1).T
+    vertices = signs * [100.0, 100.0, 700.0, 50.0, 50.0, 20.0] + [0.0, 0.0, 700.0, 0, 0, 0]
+    figures = {
+        "support region": plot_support_region(SQUARE_REGION, [0.0, 0.0]),
+        "force and moment sets": plot_force_and_moment_sets(vertices, [0, 0, 700.0, 0, 0, 0]),
+    }
+    page = write_report(tmp_path / "wide.html", analyses={"a": {"reason": "r"}}, figures=figures)
+    browser.get(page.resolve().as_uri())
+    shown = browser.execute_script(
+        "return Array.from(document.querySelectorAll('.figures img'))"
+        ".map(image => [image.clientWidth, image.naturalWidth]);"
+    )
+    (narrow, natural_narrow), (wide, natural_wide) = shown
+    assert natural_wide == 1200 and natural_narrow == 800
+    assert wide >= WIDE_SHOWN_SHARE * min(natural_wide, SHOWN_PAGE_WIDTH)
+    assert wide > 1.5 * narrow
 
 
 def test_the_console_check_sees_a_script_error(browser: webdriver.Chrome, tmp_path: Path) -> None:

@@ -28,9 +28,10 @@ from poise.report.canvas import DOTS_PER_INCH
 from poise.report.tables import render_events_table, render_margins_table, render_versions_table
 from poise.report.versions import compute_versions
 
-__all__ = ["SCENE_DECIMALS", "read_viewer_script", "render_report", "write_report"]
+__all__ = ["SCENE_DECIMALS", "WIDE_FIGURE", "read_viewer_script", "render_report", "write_report"]
 
 SCENE_DECIMALS: Final[int] = 6  # [decimal places] of the scene's numbers (1 µm in metres)
+WIDE_FIGURE: Final[int] = 1000  # [pixel] a figure wider than this spans the figures' row
 
 _STYLE = """
 body { font-family: system-ui, sans-serif; margin: 0 auto; max-width: 1200px; padding: 1em;
@@ -50,7 +51,8 @@ th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: left; }
 thead th { background: #f0f0f4; }
 .figures { display: grid; grid-template-columns: repeat(auto-fill, minmax(520px, 1fr));
        gap: 1em; }
-figure { margin: 0; } figure img { max-width: 100%; height: auto; border: 1px solid #eee; }
+figure { margin: 0; } .figures figure.wide { grid-column: 1 / -1; }
+figure img { max-width: 100%; height: auto; border: 1px solid #eee; }
 pre { background: #f7f7f7; padding: 0.8em; overflow-x: auto; font-size: 0.85em; }
 """
 
@@ -92,8 +94,13 @@ def _figure_html(name: str, figure: Figure) -> str:
     figure.savefig(buffer, format="png", dpi=DOTS_PER_INCH)
     encoded = base64.b64encode(buffer.getvalue()).decode("ascii")
     caption = html.escape(name.replace("_", " "))
+    # A wide figure (two 3-D panels) spans the grid's row: in one column its text
+    # would be shrunk to half its size.
+    wide = figure.get_figwidth() * DOTS_PER_INCH > WIDE_FIGURE
+    opening = '<figure class="wide">' if wide else "<figure>"
     return (
-        f'<figure><img alt="{caption}" src="data:image/png;base64,{encoded}">'
+        f"{opening}"
+        f'<img alt="{caption}" src="data:image/png;base64,{encoded}">'
         f"<figcaption>{caption}</figcaption></figure>"
     )
 
