@@ -167,3 +167,34 @@ def test_simulate_push_recovery_shorter_than_its_push_is_an_error(capsys) -> Non
         "duration must be longer than the push of perturbations[0], which ends at 0.3 s, "
         "for the recovery bisection to see its effect, got 0.2 s"
     ) in captured.err
+
+
+def test_analyze_takes_a_shipped_name_like_simulate(capsys) -> None:
+    """`poise analyze ladder` reads the shipped file, as `poise simulate reaching` does."""
+    assert _status(["analyze", "ladder"]) == 0
+    first = capsys.readouterr().out.splitlines()[0]
+    assert first == f"scenario: {LADDER}"
+
+
+@pytest.mark.parametrize(
+    ("argument", "reason"), [("nothing.yaml", " (no such file)"), ("cartwheel", "")]
+)
+def test_analyze_an_unknown_file_or_name_lists_the_shipped_names(
+    capsys, argument: str, reason: str
+) -> None:
+    """A missing file or an unknown name: status 2, the shipped names listed, and why."""
+    assert _status(["analyze", argument]) == 2
+    line = _error_line(capsys)
+    assert line.startswith(
+        "poise analyze: error: SCENARIO must be a scenario file or one of the shipped names"
+    )
+    assert "'lean_on_wall'" in line
+    assert line.endswith(f"got {argument!r}{reason}; check the path or run `poise scenarios`")
+
+
+def test_analyze_a_directory_says_so(capsys, tmp_path: Path) -> None:
+    """A directory given as SCENARIO is named as one."""
+    assert _status(["analyze", str(tmp_path)]) == 2
+    assert _error_line(capsys).endswith(
+        f"got {str(tmp_path)!r} (a directory); check the path or run `poise scenarios`"
+    )

@@ -11,6 +11,7 @@ from poise.cli.options import FIGURE_SUFFIXES, output_file
 from poise.scenario.analysis import analyze_scenario
 from poise.scenario.build import BuiltScenario, build_scenario
 from poise.scenario.load import load_scenario
+from poise.scenario.simulation import resolve_scenario
 
 __all__ = ["register", "run"]
 
@@ -26,7 +27,11 @@ def register(subparsers: Any) -> None:
             "polygon, energy margin, CoP/ZMP and XCoM where they apply."
         ),
     )
-    parser.add_argument("scenario", type=Path, help="a scenario file (YAML, version 1)")
+    parser.add_argument(
+        "scenario",
+        metavar="SCENARIO",
+        help="a scenario file (YAML, version 1), or a shipped name (see `poise scenarios`)",
+    )
     parser.add_argument("--json", action="store_true", help="print the report as JSON")
     parser.add_argument(
         "--figure",
@@ -109,13 +114,14 @@ def _write_figure(report: BalanceReport, built: BuiltScenario, path: Path) -> No
 
 def run(args: argparse.Namespace) -> int:
     """Analyse the scenario, print the summary or JSON, draw the figure if asked. Return 0."""
-    scenario = load_scenario(args.scenario)
+    source = resolve_scenario(args.scenario)
+    scenario = load_scenario(source)
     built = build_scenario(scenario)
     report = analyze_scenario(built)
     if args.json:
         print(report.to_json())
     else:
-        _print_summary(report, args.scenario)
+        _print_summary(report, source)
     if args.figure is not None:
         _write_figure(report, built, args.figure)
         if not args.json:

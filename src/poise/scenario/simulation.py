@@ -40,7 +40,7 @@ from poise.control.tasks.task import Task
 from poise.errors import ModelError, ScenarioError, ShapeError
 from poise.scenario.build import BuiltScenario, build_scenario
 from poise.scenario.document import locate_error
-from poise.scenario.load import load_scenario
+from poise.scenario.load import SCENARIO_SUFFIXES, load_scenario
 from poise.scenario.schema import Scenario
 from poise.scenario.simulation_sections import (
     PanelDescription,
@@ -115,9 +115,14 @@ def resolve_scenario(name_or_path: str | Path) -> Path:
     if path.is_file():
         return path
     names = sorted(file.stem for file in SCENARIO_FOLDER.glob("*.yaml"))
+    reason = ""
+    if path.is_dir():
+        reason = " (a directory)"
+    elif "/" in text or path.suffix.lower() in SCENARIO_SUFFIXES:
+        reason = " (no such file)"
     raise ScenarioError(
-        f"SCENARIO must be a scenario file or one of the shipped names {names}, got {text!r}; "
-        "check the path or run `poise scenarios`"
+        f"SCENARIO must be a scenario file or one of the shipped names {names}, got "
+        f"{text!r}{reason}; check the path or run `poise scenarios`"
     )
 
 
