@@ -326,3 +326,13 @@ def test_joint_torques_legend_stays_off_the_curves() -> None:
     assert not legend.overlaps(figure.axes[0].get_window_extent(renderer))
     assert legend.x0 >= 0.0 and legend.y0 >= 0.0
     assert legend.x1 <= figure.bbox.width and legend.y1 <= figure.bbox.height
+
+
+def test_contact_forces_show_a_steady_load_as_steady() -> None:
+    """Normal forces that vary by 0.03 N are drawn on an axis from 0 N, not blown up to fill it."""
+    times = np.linspace(0.0, 0.3, 31)
+    steady = 367.875 + 0.03 * np.exp(-50.0 * times)
+    figure = plot_contact_forces(times, {"l_sole": steady}, {"l_sole": np.zeros(31)}, 0.7)
+    low, high = figure.axes[0].get_ylim()
+    assert low == 0.0
+    assert steady.max() <= high <= 1.1 * steady.max()

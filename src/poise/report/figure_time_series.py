@@ -1,6 +1,6 @@
 r"""Time series: balance margins, contact forces against friction, torques against limits.
 
-Contact forces are shown as the normal force :math:`f_n` [N] and as the share of
+Contact forces are shown as the normal force :math:`f_n` [N] (from zero) and as the share of
 friction used, :math:`\|f_t\| / (\mu f_n)` (eq. 3.14: at most 1 without sliding);
 joint torques as :math:`|\tau_j| / \tau_{j,\max}` (at most 1 within the limits).
 """
@@ -123,6 +123,10 @@ def plot_contact_forces(
         )
         line.set_gid(f"friction_use:{name}")
     _limit_line(use_axes)
+    # From zero: a steady load that varies by a few hundredths of a newton would
+    # otherwise fill the axes as if it jumped.
+    lowest = min([0.0, *(float(np.nanmin(line.get_ydata())) for line in normal_axes.lines)])
+    normal_axes.set_ylim(bottom=lowest)
     normal_axes.set_ylabel("normal force [N]")
     normal_axes.set_title(title)
     normal_axes.legend(loc="best", fontsize="x-small")
