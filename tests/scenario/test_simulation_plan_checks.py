@@ -81,3 +81,18 @@ def test_an_unknown_task_site_is_located(tmp_path: Path) -> None:
     with pytest.raises(ScenarioError) as caught:
         build_simulation(path)
     assert str(caught.value).startswith(f"{path}, line 12: tasks[2].site must be one of")
+
+
+def test_a_site_listed_twice_is_named(tmp_path: Path) -> None:
+    """Two contacts on l_sole (once the controller's 'task named l_sole_force exists')."""
+    text = HEAD.replace(
+        "  - {type: site, site: r_sole, mu: 0.7}\n",
+        "  - {type: site, site: r_sole, mu: 0.7}\n  - {type: site, site: l_sole, mu: 0.5}\n",
+    )
+    path = _write(tmp_path, text)
+    with pytest.raises(ScenarioError) as caught:
+        build_simulation(path)
+    assert str(caught.value) == (
+        f"{path}, line 8: contacts[2].site must be a site no other contact uses, got 'l_sole', "
+        "already the site of contacts[0]; list each contact site once"
+    )
