@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 import pytest
 from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.colors import to_hex
 from matplotlib.figure import Figure
 from PIL import Image
 
@@ -27,6 +28,7 @@ from poise.report.figure_wrench_sets import TICKS_PER_AXIS, plot_force_and_momen
 from poise.report.palette import COLORS
 
 VISIBLE_SHARE = 1e-3  # a drawn quantity covers at least 0.1 % of the figure's pixels
+COLOUR_TOLERANCE = 24  # [0-255] per channel: a line's pixels, smoothed at its edges
 MARKER_SHARE = 1e-5  # a visible marker covers at least 5 of the figure's 480 000 pixels
 SQUARE = np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])
 
@@ -254,7 +256,7 @@ def _colour_share(figure: Figure, colour: str) -> float:
     with Image.open(buffer) as image:
         pixels = np.asarray(image.convert("RGB"), dtype=int)
     target = np.array([int(colour[i : i + 2], 16) for i in (1, 3, 5)])
-    return float(np.mean(np.abs(pixels - target).max(axis=-1) <= 8))
+    return float(np.mean(np.abs(pixels - target).max(axis=-1) <= COLOUR_TOLERANCE))
 
 
 def test_ground_trajectories_show_a_com_path_that_lies_on_the_zmp_path() -> None:
@@ -336,3 +338,14 @@ def test_contact_forces_show_a_steady_load_as_steady() -> None:
     low, high = figure.axes[0].get_ylim()
     assert low == 0.0
     assert steady.max() <= high <= 1.1 * steady.max()
+
+
+def test_equal_margins_both_stay_visible() -> None:
+    """A CoM margin equal to the margin of stability (a body at rest) leaves both colours seen."""
+    times = np.linspace(0.0, 3.0, 31)
+    equal = np.full(31, 0.0662)
+    figure = plot_margins(times, {"CoM margin": equal, "margin of stability": equal})
+    colours = [to_hex(line.get_color()) for line in figure.axes[0].lines[:2]]
+    figure.axes[0].get_legend().remove()
+    for colour in colours:
+        assert _colour_share(figure, colour) > VISIBLE_SHARE, colour

@@ -19,6 +19,8 @@ from poise.report.canvas import DEFAULT_SIZE, create_figure
 from poise.report.palette import COLORS
 
 __all__ = [
+    "MARGIN_BORDER_WIDTH",
+    "MARGIN_LINE_WIDTH",
     "TORQUE_LEGEND_COLUMNS",
     "TORQUE_LEGEND_ROOM",
     "UNLOADED_FORCE",
@@ -29,6 +31,8 @@ __all__ = [
 ]
 
 UNLOADED_FORCE: Final[float] = 1e-6  # [N] below it a contact carries no load (no ratio drawn)
+MARGIN_LINE_WIDTH: Final[float] = 1.5  # [pt] of the last margin series
+MARGIN_BORDER_WIDTH: Final[float] = 2.0  # [pt] each earlier series is wider by this
 TORQUE_LEGEND_COLUMNS: Final[int] = 3  # columns of the joint torques' legend, under the axes
 TORQUE_LEGEND_ROOM: Final[float] = 0.22  # [figure height] kept under the axes for it
 
@@ -56,9 +60,13 @@ def plot_margins(
         raise DataError("margins must name at least one series, got an empty mapping")
     figure = create_figure(size)
     axes = figure.add_subplot()
-    for name, series in margins.items():
+    # Each series thinner than the one before and drawn over it: margins that are
+    # equal (a CoM at rest has its XCoM on it) show as a line inside a border.
+    count = len(margins)
+    for index, (name, series) in enumerate(margins.items()):
         values = as_series(f"margins[{name!r}]", series, samples.shape[0], allow_missing=True)
-        (line,) = axes.plot(samples, 1000.0 * values, label=name)
+        width = MARGIN_LINE_WIDTH + MARGIN_BORDER_WIDTH * (count - 1 - index)
+        (line,) = axes.plot(samples, 1000.0 * values, label=name, linewidth=width)
         line.set_gid(f"margin:{name}")
     axes.axhline(0.0, color=COLORS["limit"], linewidth=0.8)
     axes.set_xlabel("time [s]")
