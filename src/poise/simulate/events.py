@@ -22,9 +22,11 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Final, Literal
+from typing import Final, Literal, get_args
 
 import numpy as np
+
+from poise.errors import SimulationError
 
 __all__ = [
     "FALL_HEIGHT_RATIO",
@@ -50,6 +52,13 @@ class Event:
     kind: EventKind
     detail: str
 
+    def __post_init__(self) -> None:
+        kinds = get_args(EventKind)
+        if self.kind not in kinds:
+            raise SimulationError(f"event kind must be one of {kinds}, got {self.kind!r}")
+        if not math.isfinite(self.time):
+            raise SimulationError(f"event time must be a finite number of seconds, got {self.time}")
+
     def as_dict(self) -> dict[str, object]:
         """Return ``{time, kind, detail}`` for JSON summaries."""
         return {"time": self.time, "kind": self.kind, "detail": self.detail}
@@ -60,6 +69,11 @@ class EventDetector:
 
     def __init__(self, initial_com_height: float) -> None:
         self.initial_com_height = float(initial_com_height)
+        if not math.isfinite(self.initial_com_height):
+            raise SimulationError(
+                f"initial_com_height must be a finite height [m], got {initial_com_height!r}; "
+                "without it no fall can be detected"
+            )
         self.events: list[Event] = []
         self._loaded: dict[str, bool] = {}
         self._anchors: dict[str, np.ndarray] = {}

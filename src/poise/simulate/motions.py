@@ -18,7 +18,7 @@ the two sole sites (closed-form rectangle cones, Coulomb coefficient
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any, Final
 
@@ -71,6 +71,11 @@ class MotionSetup:
 
 def check_contact_sites(mannequin: Any, names: Iterable[str]) -> None:
     """Raise :class:`ModelError` unless ``mannequin`` has every contact site of ``names``."""
+    if not isinstance(getattr(mannequin, "contact_sites", None), Mapping):
+        raise ModelError(
+            f"mannequin must be a Mannequin with contact sites, got {type(mannequin).__name__}; "
+            "build it with poise.model.build_mannequin"
+        )
     missing = [name for name in names if name not in mannequin.contact_sites]
     if missing:
         raise ModelError(
@@ -103,6 +108,7 @@ def build_quiet_standing(
     settings: ControllerSettings | None = None,
 ) -> MotionSetup:
     """Return the quiet-standing setup (see the module docstring)."""
+    check_positive(duration=duration)
     configuration, feet, data = _standing(mannequin, friction)
     com = np.array(pin.centerOfMass(mannequin.model, data, configuration))
     tasks = [
@@ -125,11 +131,15 @@ def build_reaching(
     settings: ControllerSettings | None = None,
 ) -> MotionSetup:
     """Return the reaching setup of Fig. 3.11 (see the module docstring)."""
+    check_positive(duration=duration)
+    offset_vector = np.asarray(offset, dtype=float)
+    if offset_vector.shape != (3,) or not np.all(np.isfinite(offset_vector)):
+        raise ShapeError(f"offset must be 3 finite numbers (dx, dy, dz) [m, world], got {offset!r}")
     configuration, feet, data = _standing(mannequin, friction)
     model = mannequin.model
     hand = data.oMf[model.getFrameId(mannequin.contact_sites[HAND_SITE].frame)].translation
     start = np.array(hand)
-    target = start + np.asarray(offset, dtype=float)
+    target = start + offset_vector
     com = np.array(pin.centerOfMass(model, data, configuration))
     tasks = [
         FramePositionTask(

@@ -55,7 +55,12 @@ from poise.errors import ModelError, SimulationError, SolverError
 from poise.geometry.lp import LinearProgram
 from poise.model import dynamics
 from poise.simulate.engines.base import Engine
-from poise.simulate.motions import DEFAULT_FRICTION, FOOT_SITES, MotionSetup
+from poise.simulate.motions import (
+    DEFAULT_FRICTION,
+    FOOT_SITES,
+    MotionSetup,
+    check_contact_sites,
+)
 from poise.simulate.simulator import ExternalWrenches, SimulationResult, simulate
 
 __all__ = [
@@ -235,6 +240,17 @@ def build_overhead_assembly(
         raise SimulationError(f"force must be a finite total force >= 0 N, got {force!r}")
     if not (np.isfinite(ramp_time) and ramp_time > 0.0):
         raise SimulationError(f"ramp_time must be > 0 s, got {ramp_time!r}")
+    if duration is not None and not (np.isfinite(duration) and duration > 0.0):
+        raise SimulationError(f"duration must be > 0 s or None (the ramp time), got {duration!r}")
+    heading = np.asarray(push_direction, dtype=float)
+    length = float(np.linalg.norm(heading)) if heading.shape == (3,) else 0.0
+    if not (np.isfinite(length) and length > 0.0):
+        raise SimulationError(
+            f"push_direction must be a finite non-zero 3-vector (world axes), got "
+            f"{push_direction!r}"
+        )
+    heading = heading / length
+    check_contact_sites(mannequin, FOOT_SITES)
     model = mannequin.model
     if isinstance(posture, str):
         q = np.array(mannequin.posture(posture), dtype=float)
@@ -242,8 +258,6 @@ def build_overhead_assembly(
         q = np.array(mannequin.posture(dict(posture), degrees=True), dtype=float)
     data = model.createData()
     pin.framesForwardKinematics(model, data, q)
-    heading = np.asarray(push_direction, dtype=float)
-    heading = heading / np.linalg.norm(heading)
     feet = [Contact.at_site(mannequin, name, friction) for name in FOOT_SITES]
     frames = _hand_frames(mannequin, sites)
     com = np.array(pin.centerOfMass(model, data, q))
@@ -265,12 +279,12 @@ def build_overhead_assembly(
             np.zeros(3), normal_in_body, min_normal_force=share, name=f"{site}_panel"
         ).attached_to(frame)
         controller.add_contact(hand, time=0.0, ramp_duration=ramp_time, ramp_force=share)
+    direction = (float(heading[0]), float(heading[1]), float(heading[2]))
     prediction = predict_pressing_limit(
-        mannequin, q, Stance(feet), sites=sites, push_direction=heading
+        mannequin, q, Stance(feet), sites=sites, push_direction=direction
     )
     total = ramp_time if duration is None else duration
     setup = MotionSetup(controller, q, np.zeros(model.nv), total, {"com": com})
-    direction = (float(heading[0]), float(heading[1]), float(heading[2]))
     contacts = tuple(f"{site}_panel" for site in sites)
     return OverheadSetup(setup, force, ramp_time, tuple(frames), contacts, direction, prediction)
 

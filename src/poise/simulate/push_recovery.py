@@ -43,7 +43,13 @@ from poise.control.tasks.posture_task import PostureTask
 from poise.errors import SimulationError
 from poise.simulate.engines.base import Engine
 from poise.simulate.events import SLIP_TOLERANCE
-from poise.simulate.motions import DEFAULT_FRICTION, FOOT_SITES, MotionSetup
+from poise.simulate.motions import (
+    DEFAULT_FRICTION,
+    FOOT_SITES,
+    MotionSetup,
+    check_contact_sites,
+    check_positive,
+)
 from poise.simulate.simulator import ExternalWrenches, SimulationResult, simulate
 
 __all__ = [
@@ -85,7 +91,11 @@ class Push:
     duration: float
 
     def __post_init__(self) -> None:
-        force = tuple(float(value) for value in self.force)
+        if not isinstance(self.frame, str):
+            raise SimulationError(
+                f"push frame must be a frame name (str) of the model, got {self.frame!r}"
+            )
+        force = tuple(float(value) for value in np.ravel(self.force))
         if len(force) != 3 or not all(np.isfinite(force)):
             raise SimulationError(
                 f"push force must be 3 finite numbers [N], got {self.force!r}; give (fx, fy, fz)"
@@ -107,8 +117,13 @@ class Push:
         """Return the push delivering ``impulse`` [N·s] (world axes) evenly over ``duration``."""
         if not (np.isfinite(duration) and duration > 0.0):
             raise SimulationError(f"push duration must be > 0 s, got {duration!r}")
-        values = np.asarray(impulse, dtype=float) / duration
-        return cls(frame, (float(values[0]), float(values[1]), float(values[2])), start, duration)
+        values = np.asarray(impulse, dtype=float)
+        if values.shape != (3,):
+            raise SimulationError(
+                f"push impulse must be 3 numbers (world axes) [N·s], got {impulse!r}"
+            )
+        force = values / duration
+        return cls(frame, (float(force[0]), float(force[1]), float(force[2])), start, duration)
 
     @property
     def impulse(self) -> np.ndarray:
@@ -151,6 +166,8 @@ def build_push_recovery(
     Level 0 holds the CoM (all axes); level 1 damps the centroidal angular momentum
     and holds the posture, with even force sharing between the soles.
     """
+    check_positive(duration=duration)
+    check_contact_sites(mannequin, FOOT_SITES)
     configuration = np.array(mannequin.posture("standing"), dtype=float)
     model = mannequin.model
     data = model.createData()
