@@ -29,6 +29,7 @@ from poise.report.palette import COLORS
 
 VISIBLE_SHARE = 1e-3  # a drawn quantity covers at least 0.1 % of the figure's pixels
 COLOUR_TOLERANCE = 24  # [0-255] per channel: a line's pixels, smoothed at its edges
+GAP_SHARE = 1e-4  # a line seen through the dashes of an equal one covers at least 0.01 %
 MARKER_SHARE = 1e-5  # a visible marker covers at least 5 of the figure's 480 000 pixels
 SQUARE = np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])
 
@@ -349,3 +350,21 @@ def test_equal_margins_both_stay_visible() -> None:
     figure.axes[0].get_legend().remove()
     for colour in colours:
         assert _colour_share(figure, colour) > VISIBLE_SHARE, colour
+
+
+def test_equal_contact_forces_and_torques_both_stay_visible() -> None:
+    """Left and right soles (or joints) carrying the same load are both seen, not one over one."""
+    times = np.linspace(0.0, 0.5, 51)
+    load = 368.0 + 50.0 * np.sin(10.0 * times)
+    share = 30.0 * times
+    forces = plot_contact_forces(
+        times, {"l_sole": load, "r_sole": load}, {"l_sole": share, "r_sole": share}, 0.7
+    )
+    forces.axes[0].get_legend().remove()
+    torques = plot_joint_torques(
+        times, np.column_stack([load, load]) / 5.0, [100.0, 100.0], ["l_hip", "r_hip"]
+    )
+    torques.axes[0].get_legend().remove()
+    for figure in (forces, torques):
+        for line in figure.axes[0].lines[:2]:
+            assert _colour_share(figure, to_hex(line.get_color())) > GAP_SHARE, line.get_gid()

@@ -19,6 +19,7 @@ from poise.report.canvas import DEFAULT_SIZE, create_figure
 from poise.report.palette import COLORS
 
 __all__ = [
+    "LINE_STYLES",
     "MARGIN_BORDER_WIDTH",
     "MARGIN_LINE_WIDTH",
     "TORQUE_LEGEND_COLUMNS",
@@ -31,10 +32,17 @@ __all__ = [
 ]
 
 UNLOADED_FORCE: Final[float] = 1e-6  # [N] below it a contact carries no load (no ratio drawn)
+LINE_STYLES: Final[tuple[str, ...]] = ("-", "--", "-.", ":")  # per contact, per joint, in turn
 MARGIN_LINE_WIDTH: Final[float] = 1.5  # [pt] of the last margin series
 MARGIN_BORDER_WIDTH: Final[float] = 2.0  # [pt] each earlier series is wider by this
 TORQUE_LEGEND_COLUMNS: Final[int] = 3  # columns of the joint torques' legend, under the axes
 TORQUE_LEGEND_ROOM: Final[float] = 0.22  # [figure height] kept under the axes for it
+
+
+def _line_style(index: int) -> str:
+    # Solid, then dashed, dash-dotted, dotted: a series equal to an earlier one (the
+    # left and right soles of a symmetric stance) lets it show through its gaps.
+    return LINE_STYLES[index % len(LINE_STYLES)]
 
 
 def _limit_line(axes: Any) -> None:
@@ -118,16 +126,20 @@ def plot_contact_forces(
     figure = create_figure(size)
     normal_axes = figure.add_subplot(2, 1, 1)
     use_axes = figure.add_subplot(2, 1, 2, sharex=normal_axes)
-    for name in normal_forces:
+    for index, name in enumerate(normal_forces):
         coefficient = mu[name] if isinstance(mu, Mapping) else mu
         normal = as_series(f"normal_forces[{name!r}]", normal_forces[name], samples.shape[0])
         tangential = as_series(
             f"tangential_forces[{name!r}]", tangential_forces[name], samples.shape[0]
         )
-        (line,) = normal_axes.plot(samples, normal, label=name)
+        style = _line_style(index)
+        (line,) = normal_axes.plot(samples, normal, label=name, linestyle=style)
         line.set_gid(f"normal:{name}")
         (line,) = use_axes.plot(
-            samples, compute_friction_use(normal, tangential, float(coefficient)), label=name
+            samples,
+            compute_friction_use(normal, tangential, float(coefficient)),
+            label=name,
+            linestyle=style,
         )
         line.set_gid(f"friction_use:{name}")
     _limit_line(use_axes)
@@ -183,8 +195,10 @@ def plot_joint_torques(
     order = np.argsort(-ratios.max(axis=0), kind="stable")[:count]
     figure = create_figure(size)
     axes = figure.add_subplot()
-    for column in order:
-        (line,) = axes.plot(samples, ratios[:, column], label=names[column])
+    for index, column in enumerate(order):
+        (line,) = axes.plot(
+            samples, ratios[:, column], label=names[column], linestyle=_line_style(index)
+        )
         line.set_gid(f"torque:{names[column]}")
     _limit_line(axes)
     axes.set_xlabel("time [s]")
