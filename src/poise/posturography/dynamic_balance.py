@@ -14,20 +14,25 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Final
 
 import numpy as np
+import pinocchio as pin
 
 from poise.balance.xcom import margin_of_stability, xcom
-from poise.errors import DataError, ShapeError
+from poise.errors import DataError, ModelError, ShapeError
 from poise.geometry.polygon import convex_hull
 from poise.model.dynamics import com_position
 from poise.model.mannequin import Mannequin
 
 __all__ = [
+    "QUATERNION_NORM_TOLERANCE",
     "MarginOfStabilityTrajectory",
     "compute_com_trajectory",
     "compute_margin_of_stability_trajectory",
 ]
+
+QUATERNION_NORM_TOLERANCE: Final[float] = 1e-6  # [-], |‖q[3:7]‖ − 1| accepted per row
 
 
 @dataclass(frozen=True)
@@ -70,7 +75,8 @@ def compute_com_trajectory(mannequin: Mannequin, configurations: np.ndarray) -> 
         configurations: ``(n, nq)`` configurations :math:`q(t)` of ``mannequin``.
 
     Raises:
-        ShapeError: ``configurations`` is not ``(n, nq)``.
+        ShapeError: ``configurations`` is not ``(n, nq)`` or holds NaN or inf.
+        ModelError: a row's quaternion is not unit (:data:`QUATERNION_NORM_TOLERANCE`).
     """
     q_trajectory = np.asarray(configurations, dtype=float)
     if q_trajectory.ndim != 2 or q_trajectory.shape[1] != mannequin.nq:
@@ -78,8 +84,23 @@ def compute_com_trajectory(mannequin: Mannequin, configurations: np.ndarray) -> 
             f"configurations must have shape (n, {mannequin.nq}) (one q per row), got "
             f"{q_trajectory.shape}"
         )
+    finite = np.all(np.isfinite(q_trajectory), axis=1)
+    if not np.all(finite):
+        row = int(np.flatnonzero(~finite)[0])
+        raise ShapeError(
+            f"configurations must be finite, but row {row} holds NaN or inf; cut or fill the "
+            "gaps of the motion first"
+        )
+    model = mannequin.model
+    for row, q in enumerate(q_trajectory):
+        if not pin.isNormalized(model, q, QUATERNION_NORM_TOLERANCE):
+            raise ModelError(
+                f"configurations[{row}] must hold unit quaternions (x y z w), but its root "
+                f"quaternion q[3:7] has norm {np.linalg.norm(q[3:7]):.6g}; normalise each row "
+                "with pinocchio.normalize(model, q)"
+            )
     data = mannequin.create_data()
-    return np.array([com_position(mannequin.model, data, q) for q in q_trajectory])
+    return np.array([com_position(model, data, q) for q in q_trajectory])
 
 
 def _support_polygons(support: np.ndarray | Sequence[np.ndarray], count: int) -> list[np.ndarray]:
