@@ -198,3 +198,18 @@ def test_analyze_a_directory_says_so(capsys, tmp_path: Path) -> None:
     assert _error_line(capsys).endswith(
         f"got {str(tmp_path)!r} (a directory); check the path or run `poise scenarios`"
     )
+
+
+def test_a_zero_margin_is_printed_without_a_minus_sign(capsys, tmp_path: Path) -> None:
+    """A CoM right above a single point has margin -0.0: printed +0.0000, CoM 0.0000."""
+    path = tmp_path / "on_a_point.yaml"
+    path.write_text(
+        "version: 1\nbody: {mass: 10.0, com: [0.0, 0.0, 1.0]}\ncontacts:\n"
+        "  - {type: point, position: [0, 0, 0], normal: [0, 0, 1], mu: 0.5}\n",
+        encoding="utf-8",
+    )
+    assert _status(["analyze", str(path)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert "CoM margin: +0.0000 m (positive inside)" in lines
+    assert "body: 10.000 kg, CoM (0.0000, 0.0000, 1.0000) m" in lines
+    assert "COP: (0.0000, 0.0000, 0.0000) m" in lines

@@ -49,7 +49,12 @@ def register(subparsers: Any) -> None:
 
 
 def _format_point(point: Any) -> str:
-    return "(" + ", ".join(f"{value:.4f}" for value in point) + ") m"
+    return "(" + ", ".join(f"{_shown(value, 4):.4f}" for value in point) + ") m"
+
+
+def _shown(value: float, digits: int) -> float:
+    """Return ``value`` rounded as printed, without the sign of a zero (``-0.0000``)."""
+    return round(float(value), digits) + 0.0
 
 
 def _print_summary(report: BalanceReport, source: Path) -> None:
@@ -61,22 +66,24 @@ def _print_summary(report: BalanceReport, source: Path) -> None:
     print(f"statically balanced: {verdict}")
     print(f"  {report.reason}")
     if report.com_margin is not None:
-        print(f"CoM margin: {report.com_margin:+.4f} m (positive inside)")
+        print(f"CoM margin: {_shown(report.com_margin, 4):+.4f} m (positive inside)")
     print(f"static CoM region: {len(report.static_com_region)} vertices")
     if report.support_polygon is not None:
         print(f"support polygon: {len(report.support_polygon)} vertices")
     else:
         print("support polygon: none (contacts are not coplanar in a non-vertical plane)")
     if report.energy_margin is not None:
-        print(f"energy margin: {report.energy_margin:+.5f} m (potential energy / weight)")
+        print(
+            f"energy margin: {_shown(report.energy_margin, 5):+.5f} m (potential energy / weight)"
+        )
     for name in ("cop", "zmp", "fri", "xcom"):
         value = getattr(report, name)
         if value is not None:
             print(f"{name.upper()}: {_format_point(value)}")
     if report.fri_margin is not None:
-        print(f"FRI margin: {report.fri_margin:+.4f} m")
+        print(f"FRI margin: {_shown(report.fri_margin, 4):+.4f} m")
     if report.margin_of_stability is not None:
-        print(f"margin of stability: {report.margin_of_stability:+.4f} m")
+        print(f"margin of stability: {_shown(report.margin_of_stability, 4):+.4f} m")
 
 
 def _write_figure(report: BalanceReport, built: BuiltScenario, path: Path) -> None:
