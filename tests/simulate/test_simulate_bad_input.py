@@ -222,3 +222,23 @@ def test_a_state_that_turns_non_finite_during_the_run_is_a_divergence() -> None:
     """A finite start that an engine makes NaN raises SimulationError with the time."""
     with pytest.raises(SimulationError, match=r"diverged at t = 0.0010 s: non-finite state"):
         _run(engine=_NanEngine())
+
+
+def test_a_record_without_samples_round_trips_through_json(tmp_path: Path) -> None:
+    """A record of zero samples loads back from JSON with its column counts."""
+    empty = TrajectoryRecord(
+        np.zeros(0),
+        np.zeros((0, NQ)),
+        np.zeros((0, NV)),
+        np.zeros((0, NV - 6)),
+        {},
+        np.zeros((0, 3)),
+        np.zeros((0, 3)),
+        np.zeros((0, 3)),
+        np.zeros(0),
+        (),
+    )
+    loaded = load_record(empty.save(tmp_path / "empty.json"))
+    assert loaded.samples == 0
+    assert loaded.configuration.shape == (0, NQ)
+    assert loaded.torque.shape == (0, NV - 6)

@@ -157,6 +157,10 @@ class TrajectoryRecord:
                 name: np.asarray(array).tolist() for name, array in self.contact_wrenches.items()
             }
             payload["qp_status"] = list(self.qp_status)
+            # The widths keep the shape of a record without samples ([] has no columns).
+            payload["widths"] = {
+                name: int(getattr(self, name).shape[1]) for name in _ARRAYS if _RANKS[name] == 2
+            }
             target.write_text(json.dumps(payload, allow_nan=True), encoding="utf-8")
             return target
         with target.open("w", newline="", encoding="utf-8") as handle:
@@ -236,6 +240,10 @@ def _read_json(source: Path) -> _Read:
             f"{source.name} lacks the fields {absent}; it was not written by TrajectoryRecord.save"
         )
     arrays = {name: np.array(payload[name], dtype=float) for name in _ARRAYS if name in payload}
+    widths = payload.get("widths", {})
+    for name, array in arrays.items():
+        if _RANKS[name] == 2 and array.size == 0 and isinstance(widths.get(name), int):
+            arrays[name] = array.reshape(0, widths[name])
     wrenches = {
         name: np.array(value, dtype=float).reshape(-1, 6)
         for name, value in payload["contact_wrenches"].items()
