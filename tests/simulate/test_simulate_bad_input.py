@@ -242,3 +242,9 @@ def test_a_record_without_samples_round_trips_through_json(tmp_path: Path) -> No
     assert loaded.samples == 0
     assert loaded.configuration.shape == (0, NQ)
     assert loaded.torque.shape == (0, NV - 6)
+
+
+def test_a_control_period_between_time_steps_is_refused() -> None:
+    """control_period 1.5 time steps would silently become 2: it is refused with the fix."""
+    with pytest.raises(SimulationError, match=r"whole number of time steps .*use 0.002 s"):
+        _run(control_period=1.5 * TIME_STEP)

@@ -56,6 +56,7 @@ __all__ = [
     "MAXIMUM_TIME_STEP",
     "MAX_SPEED",
     "MINIMUM_TIME_STEP",
+    "PERIOD_TOLERANCE",
     "ExternalWrenches",
     "SimulationResult",
     "SimulationTiming",
@@ -68,6 +69,7 @@ MAX_SPEED: Final[float] = 100.0  # [m/s or rad/s] beyond this a coordinate has d
 MINIMUM_TIME_STEP: Final[float] = 1e-4  # [s]
 MAXIMUM_TIME_STEP: Final[float] = 1e-2  # [s]
 DEFAULT_RECORD_PERIOD: Final[float] = 1e-2  # [s], 100 samples per second
+PERIOD_TOLERANCE: Final[float] = 1e-9  # [-], relative slack of control_period = k time_step
 EVENT_KINDS: Final[tuple[str, ...]] = get_args(EventKind)
 
 ExternalWrenches = Callable[[float, ControlStepResult], Mapping[str, np.ndarray]]
@@ -374,6 +376,11 @@ def simulate(
                 "use None to control at every step"
             )
         control_stride = max(1, round(control_period / time_step))
+        if abs(control_stride * time_step - control_period) > PERIOD_TOLERANCE * control_period:
+            raise SimulationError(
+                f"control_period must be a whole number of time steps ({time_step} s), got "
+                f"{control_period} s; use {control_stride * time_step:g} s"
+            )
     if isinstance(engine, str) and engine not in ENGINES:
         raise SimulationError(
             f"engine must be one of {ENGINES} or an Engine object, got {engine!r}"
