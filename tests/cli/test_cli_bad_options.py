@@ -213,3 +213,14 @@ def test_a_zero_margin_is_printed_without_a_minus_sign(capsys, tmp_path: Path) -
     assert "CoM margin: +0.0000 m (positive inside)" in lines
     assert "body: 10.000 kg, CoM (0.0000, 0.0000, 1.0000) m" in lines
     assert "COP: (0.0000, 0.0000, 0.0000) m" in lines
+
+
+def test_no_command_is_a_usage_error(capsys) -> None:
+    """`poise` alone lists the commands on stderr and exits 2, printing nothing on stdout."""
+    assert _status([]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    assert "simulate" in captured.err and "scenarios" in captured.err
+    assert (
+        captured.err.splitlines()[-1] == "poise: error: a COMMAND is required; see the list above"
+    )

@@ -34,12 +34,18 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the ``poise`` command; return its exit status (0 success, 2 bad input)."""
+    """Run the ``poise`` command; return its exit status (0 success, 2 bad input).
+
+    Errors of the command line itself (an unknown option, a bad value, ``--help``)
+    exit through argparse's :class:`SystemExit`, status 2 (0 for ``--help``).
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     if getattr(args, "func", None) is None:
-        parser.print_help()
-        return 0
+        # No command is a usage error, as argparse treats a missing argument.
+        parser.print_help(sys.stderr)
+        print("poise: error: a COMMAND is required; see the list above", file=sys.stderr)
+        return 2
     try:
         return int(args.func(args))
     except PoiseError as error:
