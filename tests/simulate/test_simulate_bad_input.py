@@ -248,3 +248,11 @@ def test_a_control_period_between_time_steps_is_refused() -> None:
     """control_period 1.5 time steps would silently become 2: it is refused with the fix."""
     with pytest.raises(SimulationError, match=r"whole number of time steps .*use 0.002 s"):
         _run(control_period=1.5 * TIME_STEP)
+
+
+def test_a_controller_that_is_not_one_is_named() -> None:
+    """Passing the model instead of a controller is a SimulationError, not an AttributeError."""
+    with pytest.raises(
+        SimulationError, match="controller must be a WholeBodyController, got Model"
+    ):
+        simulate(HUMANOID.model, HUMANOID.configuration, duration=0.01)  # type: ignore[arg-type]

@@ -364,6 +364,11 @@ def simulate(
     two control steps the last command (ν̇ in the ideal mode, τ for an engine) is
     held, and the events and task errors are checked at the control steps.
     """
+    if not isinstance(controller, WholeBodyController):
+        raise SimulationError(
+            f"controller must be a WholeBodyController, got {type(controller).__name__}; build "
+            "one with WholeBodyController.from_mannequin(mannequin, tasks, contacts)"
+        )
     _check_time_step(time_step, duration)
     _check_record_period(record_period)
     _check_names(stop_on_events, "stop_on_events", EVENT_KINDS)
