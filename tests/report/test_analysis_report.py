@@ -121,3 +121,28 @@ def test_static_figures_give_the_residual_radius_with_its_unit(
     assert _artist(sets, "moment_residual_ball").get_label() == (
         f"residual ball, r = {radius:.3g} N·m"
     )
+
+
+def test_a_world_contact_of_a_mannequin_is_drawn(tmp_path: Path) -> None:
+    """A contact given in the world beside the mannequin's soles gets its surface and cone."""
+    source = tmp_path / "wall.yaml"
+    source.write_text(
+        "version: 1\n"
+        "body:\n"
+        "  mannequin: {stature: 1.75, mass: 75.0, sex: male}\n"
+        "  posture: standing\n"
+        "contacts:\n"
+        "  - {type: site, site: l_sole, mu: 0.8}\n"
+        "  - {type: site, site: r_sole, mu: 0.8}\n"
+        "  - {type: point, position: [0.45, -0.2, 1.1], normal: [-1, 0, 0], mu: 0.6}\n",
+        encoding="utf-8",
+    )
+    built = build_scenario(load_scenario(source))
+    frame = build_static_scene(built, analyze_scenario(built))["frames"][0]
+    assert [surface["name"] for surface in frame["surfaces"]] == ["l_sole", "r_sole", "contact 3"]
+    wall = frame["cones"][-1]
+    assert wall["name"] == "contact 3"
+    np.testing.assert_allclose(wall["apex"], [0.45, -0.2, 1.1])
+    np.testing.assert_allclose(wall["axis"], [-1.0, 0.0, 0.0])
+    assert wall["half_angle"] == pytest.approx(np.arctan(0.6))
+    np.testing.assert_allclose(frame["surfaces"][-1]["vertices"], [[0.45, -0.2, 1.1]])

@@ -3,9 +3,11 @@ r"""The report of one static analysis: figures, 3-D scene and ``report.html``.
 For a scenario (a :class:`~poise.scenario.build.BuiltScenario`) and its
 :class:`~poise.balance.report.BalanceReport`, :func:`write_analysis_report` draws
 the static figures (:mod:`poise.report.analysis_figures`), builds the 3-D scene
-of a mannequin in its posture with the contact forces of the least-norm force
-distribution holding its weight (:func:`poise.balance.force_distribution.solve_force_distribution`),
-and writes the page. Each contact's forces are gathered into one wrench at the
+of a mannequin in its posture (contacts at its sites, and contacts given in the
+world, such as a hand on a wall, as in a point-mass scene) with the contact
+forces of the least-norm force distribution holding its weight
+(:func:`poise.balance.force_distribution.solve_force_distribution`), and writes
+the page. Each contact's forces are gathered into one wrench at the
 contact's origin :math:`o_j`, world axes:
 
 .. math::
@@ -18,7 +20,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
+from typing import Any, Final
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -30,10 +32,21 @@ from poise.report.analysis_figures import build_static_figures, compute_equilibr
 from poise.report.canvas import save_figure
 from poise.report.html import write_report
 from poise.report.scene import build_scene
-from poise.report.scene_stance import build_stance_scene, compute_contact_names
+from poise.report.scene_stance import (
+    build_stance_contact_elements,
+    build_stance_scene,
+    compute_contact_names,
+)
 from poise.scenario.build import BuiltScenario
 
-__all__ = ["build_static_scene", "compute_contact_wrenches", "write_analysis_report"]
+__all__ = [
+    "CAMERA_MARGIN",
+    "build_static_scene",
+    "compute_contact_wrenches",
+    "write_analysis_report",
+]
+
+CAMERA_MARGIN: Final[float] = 0.2  # [m] room around a world contact in the first 3-D view
 
 
 def compute_contact_wrenches(
@@ -86,25 +99,45 @@ def build_static_scene(built: BuiltScenario, report: BalanceReport) -> dict[str,
             support_region=region,
             zmp=report.zmp,
         )
-    named = [(c.name, float(c.mu)) for c in stance.contacts if c.name is not None]
-    sites = [name for name, _ in named if name in built.mannequin.contact_sites]
-    friction = {name: mu for name, mu in named if name in sites}
-    wrenches: dict[str, np.ndarray] = {}
-    if distribution is not None:
-        wrenches = {
-            name: wrench
-            for name, wrench in compute_contact_wrenches(stance, distribution).items()
-            if name in sites
-        }
-    return build_scene(
+    names = compute_contact_names(stance)
+    named = Stance(replace(c, name=n) for n, c in zip(names, stance.contacts, strict=True))
+    by_name = compute_contact_wrenches(named, distribution) if distribution is not None else {}
+    is_site = [
+        c.name is not None and c.name in built.mannequin.contact_sites for c in stance.contacts
+    ]
+    sites = [name for name, site in zip(names, is_site, strict=True) if site]
+    friction = {
+        name: float(c.mu)
+        for name, c, site in zip(names, stance.contacts, is_site, strict=True)
+        if site
+    }
+    scene = build_scene(
         built.mannequin,
         built.configuration,
         contact_sites=sites,
-        contact_wrenches=[wrenches],
+        contact_wrenches=[{name: by_name[name] for name in sites if name in by_name}],
         friction=friction,
         support_regions=[region],
         zmp=[None if report.zmp is None else report.zmp],
     )
+    # Contacts in the world rather than at a site of the body (a hand on a wall given
+    # by its position) are drawn as in a point-mass scene: they carry force too.
+    others = [index for index, site in enumerate(is_site) if not site]
+    extra = build_stance_contact_elements(
+        [names[index] for index in others],
+        [stance.contacts[index] for index in others],
+        [by_name.get(names[index]) for index in others],
+    )
+    frame = scene["frames"][0]
+    for key, items in extra.items():
+        frame[key] = [*frame[key], *items]
+    if others:
+        # widen the camera's sphere to hold those contacts too
+        centre = np.asarray(scene["bounds"]["center"])
+        points = np.vstack([np.asarray(stance.contacts[index].points) for index in others])
+        reach = float(np.max(np.linalg.norm(points - centre, axis=1))) + CAMERA_MARGIN
+        scene["bounds"]["radius"] = max(float(scene["bounds"]["radius"]), reach)
+    return scene
 
 
 def write_analysis_report(

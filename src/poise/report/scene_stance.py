@@ -19,6 +19,7 @@ from typing import Any, Final
 
 import numpy as np
 
+from poise.contact.contact import Contact
 from poise.contact.stance import Stance
 from poise.errors import DataError
 from poise.report._arrays import as_vector
@@ -31,7 +32,12 @@ from poise.report.scene_contacts import (
     compute_site_cop,
 )
 
-__all__ = ["BODY_DENSITY", "build_stance_scene", "compute_contact_names"]
+__all__ = [
+    "BODY_DENSITY",
+    "build_stance_contact_elements",
+    "build_stance_scene",
+    "compute_contact_names",
+]
 
 BODY_DENSITY: Final[float] = 1000.0  # [kg/m³] of the drawn sphere (water)
 
@@ -67,8 +73,51 @@ def build_stance_scene(
             f"contact_wrenches must have one entry per contact ({len(names)}), got {len(wrenches)}"
         )
     radius = float((3.0 * mass / (4.0 * np.pi * BODY_DENSITY)) ** (1.0 / 3.0))
-    surfaces, arrows, cones = [], [], []
-    for name, contact, wrench in zip(names, stance.contacts, wrenches, strict=True):
+    elements = build_stance_contact_elements(names, stance.contacts, wrenches, force_scale)
+    region = None
+    if support_region is not None and np.size(support_region):
+        polygon = np.asarray(support_region, dtype=float).reshape(-1, 2)
+        region = np.column_stack([polygon, np.full(len(polygon), ground_height)]).tolist()
+    zmp_point = None if zmp is None else as_vector("zmp", zmp, 3).tolist()
+    cloud = np.vstack([centre, stance.compute_contact_points()])
+    low, high = cloud.min(axis=0) - radius, cloud.max(axis=0) + radius
+    low[2] = min(low[2], ground_height)
+    frame = {
+        "time": 0.0,
+        "poses": [[*centre.tolist(), 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]],
+        "com": centre.tolist(),
+        "zmp": zmp_point,
+        "support_region": region,
+        **elements,
+    }
+    return {
+        "format": SCENE_FORMAT,
+        "ground_height": float(ground_height),
+        "solids": [{"name": "body", "segment": "body", "kind": "sphere", "sizes": [radius]}],
+        "frames": [frame],
+        "colors": dict(COLORS),
+        "bounds": {
+            "center": (0.5 * (low + high)).tolist(),
+            "radius": float(0.5 * np.linalg.norm(high - low)) + 0.2,
+        },
+    }
+
+
+def build_stance_contact_elements(
+    names: Sequence[str],
+    contacts: Sequence[Contact],
+    wrenches: Sequence[Any | None],
+    force_scale: float = FORCE_SCALE,
+) -> dict[str, list[dict[str, Any]]]:
+    """Return the ``surfaces``, ``arrows`` and ``cones`` of contacts given in the world.
+
+    One entry of ``wrenches`` per contact: the wrench (6,) ``(f, τ)`` [N, N·m] at the
+    contact's origin (world axes), or None for no arrow.
+    """
+    surfaces: list[dict[str, Any]] = []
+    arrows: list[dict[str, Any]] = []
+    cones: list[dict[str, Any]] = []
+    for name, contact, wrench in zip(names, contacts, wrenches, strict=True):
         origin, normal = np.asarray(contact.position), np.asarray(contact.normal)
         surfaces.append({"name": name, "vertices": np.asarray(contact.points).tolist()})
         if contact.mu > 0.0:
@@ -95,32 +144,4 @@ def build_stance_scene(
                 "force": force.tolist(),
             }
         )
-    region = None
-    if support_region is not None and np.size(support_region):
-        polygon = np.asarray(support_region, dtype=float).reshape(-1, 2)
-        region = np.column_stack([polygon, np.full(len(polygon), ground_height)]).tolist()
-    zmp_point = None if zmp is None else as_vector("zmp", zmp, 3).tolist()
-    cloud = np.vstack([centre, stance.compute_contact_points()])
-    low, high = cloud.min(axis=0) - radius, cloud.max(axis=0) + radius
-    low[2] = min(low[2], ground_height)
-    frame = {
-        "time": 0.0,
-        "poses": [[*centre.tolist(), 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]],
-        "com": centre.tolist(),
-        "zmp": zmp_point,
-        "support_region": region,
-        "surfaces": surfaces,
-        "arrows": arrows,
-        "cones": cones,
-    }
-    return {
-        "format": SCENE_FORMAT,
-        "ground_height": float(ground_height),
-        "solids": [{"name": "body", "segment": "body", "kind": "sphere", "sizes": [radius]}],
-        "frames": [frame],
-        "colors": dict(COLORS),
-        "bounds": {
-            "center": (0.5 * (low + high)).tolist(),
-            "radius": float(0.5 * np.linalg.norm(high - low)) + 0.2,
-        },
-    }
+    return {"surfaces": surfaces, "arrows": arrows, "cones": cones}
