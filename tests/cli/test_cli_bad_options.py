@@ -163,10 +163,11 @@ def test_simulate_push_recovery_shorter_than_its_push_is_an_error(capsys) -> Non
     assert _status(["simulate", "push_recovery", "--duration", "0.2", "--json"]) == 2
     captured = capsys.readouterr()
     assert captured.out == ""
-    assert (
-        "duration must be longer than the push of perturbations[0], which ends at 0.3 s, "
-        "for the recovery bisection to see its effect, got 0.2 s"
-    ) in captured.err
+    assert captured.err == (
+        "poise simulate: error: the duration asked for must be longer than the push of "
+        "perturbations[0], which ends at 0.3 s, for the recovery bisection to see its effect, "
+        "got 0.2 s; simulate longer (e.g. --duration 0.6)\n"
+    )
 
 
 def test_analyze_takes_a_shipped_name_like_simulate(capsys) -> None:

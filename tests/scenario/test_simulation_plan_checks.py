@@ -96,3 +96,18 @@ def test_a_site_listed_twice_is_named(tmp_path: Path) -> None:
         f"{path}, line 8: contacts[2].site must be a site no other contact uses, got 'l_sole', "
         "already the site of contacts[0]; list each contact site once"
     )
+
+
+def test_a_file_duration_shorter_than_its_push_is_located(tmp_path: Path) -> None:
+    """The file's own `duration` too short for `recovery` is named with its line."""
+    text = HEAD + (
+        "duration: 0.25\n"
+        "perturbations:\n  - {frame: thorax, impulse: [30, 0, 0], start: 0.2, duration: 0.1}\n"
+        "recovery: {lower: 10, upper: 50}\n"
+    )
+    path = _write(tmp_path, text)
+    with pytest.raises(ScenarioError) as caught:
+        build_simulation(path)
+    assert str(caught.value).startswith(
+        f"{path}, line 12: duration must be longer than the push of perturbations[0]"
+    )

@@ -352,9 +352,16 @@ def build_simulation(
 
 
 def _check_recovery(
-    recovery: RecoveryDescription | None, pushes: tuple[Push, ...], duration: float
+    recovery: RecoveryDescription | None,
+    pushes: tuple[Push, ...],
+    duration: float,
+    asked: bool,
 ) -> None:
-    """Raise unless the recovery bisection has a push that ends within the simulation."""
+    """Raise unless the recovery bisection has a push that ends within the simulation.
+
+    ``asked``: the duration is the caller's (``duration=``, ``--duration``), not the
+    file's, so the error names it rather than the file's ``duration`` field.
+    """
     if recovery is None:
         return
     if not pushes:
@@ -364,8 +371,9 @@ def _check_recovery(
         )
     end = pushes[0].start + pushes[0].duration  # [s]
     if not duration > end:
+        field = "the duration asked for" if asked else "duration"
         raise ScenarioError(
-            f"duration must be longer than the push of perturbations[0], which ends at "
+            f"{field} must be longer than the push of perturbations[0], which ends at "
             f"{end:g} s, for the recovery bisection to see its effect, got {duration:g} s; "
             f"simulate longer (e.g. --duration {2.0 * end:g})"
         )
@@ -400,7 +408,7 @@ def _plan_simulation(
         pushes = tuple(_build_push(mannequin, push) for push in pushes_value)
     panel: PanelDescription | None = _scenario_section(parsed, "panel")
     recovery: RecoveryDescription | None = _scenario_section(parsed, "recovery")
-    _check_recovery(recovery, pushes, total)
+    _check_recovery(recovery, pushes, total, asked=duration is not None)
     if motion is not None:
         builder = _motion_builder(str(motion))
 
