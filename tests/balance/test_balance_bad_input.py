@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import warnings
 
 import numpy as np
 import pinocchio as pin
@@ -158,3 +160,17 @@ def test_a_bad_area_tolerance_is_refused(tolerance: float) -> None:
     """area_tolerance negative, NaN or inf raises even where the flat-ground path ignores it."""
     with pytest.raises(GeometryError, match=f"area_tolerance must be .*got {tolerance}"):
         balance.compute_static_com_region(_feet(), area_tolerance=tolerance)
+
+
+def test_a_stance_held_back_by_force_bounds_gives_the_true_reason() -> None:
+    """CoM inside the region but feet bounded to 10 N: "not balanced" names the force bounds."""
+    bounded = Stance(
+        [dataclasses.replace(contact, max_normal_force=10.0) for contact in _feet().contacts]
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # the region ignores the bounds, and says so
+        report = analyze(bounded, MASS, COM)
+    assert report.statically_balanced is False
+    assert report.com_margin == pytest.approx(0.1)
+    assert "normal-force bounds" in report.reason
+    assert "outside" not in report.reason

@@ -34,7 +34,7 @@ from poise.balance.fri import compute_fri
 from poise.balance.report import BalanceReport
 from poise.balance.robustness_section import compute_robustness_section
 from poise.balance.static_balance import is_statically_balanced
-from poise.balance.static_region import compute_static_com_region
+from poise.balance.static_region import compute_static_com_region, has_normal_force_bounds
 from poise.balance.xcom import margin_of_stability, xcom
 from poise.balance.zmp import compute_contact_wrench_from_motion
 from poise.contact.kinematics import build_stance_kinematics
@@ -204,7 +204,7 @@ def analyze(
         fields["margin_of_stability"] = margin_of_stability(extrapolated, base)
     if model is not None and len(attached) == 1:
         fields.update(_single_support_fri(model, attached[0], q, v, a))
-    reason = _explain(balanced, margin, region.status)
+    reason = _explain(balanced, margin, region.status, has_normal_force_bounds(stance))
     echoed = {
         "mass": body_mass,
         "com": com_array,
@@ -266,13 +266,25 @@ def _single_support_fri(
     return {"fri": fri.point, "fri_margin": fri.margin}
 
 
-def _explain(balanced: bool, margin: float | None, status: str) -> str:
+def _explain(balanced: bool, margin: float | None, status: str, bounded: bool) -> str:
     if margin is None:
         return "no CoM position is statically balanced in this stance (empty static CoM region)"
     if balanced:
         return (
             f"the CoM projection is {margin:.4f} m inside the static CoM region: contact forces "
             "inside the friction cones hold the weight"
+        )
+    if margin >= 0.0 and bounded:
+        # The region ignores the normal-force bounds; is_statically_balanced honours them.
+        return (
+            f"the CoM projection is {margin:.4f} m inside the static CoM region, but no contact "
+            "forces within the contacts' normal-force bounds hold the weight"
+        )
+    if margin >= 0.0:
+        return (
+            f"the CoM projection is {margin:.4f} m inside the static CoM region, on its boundary "
+            "to the solver's tolerance: no contact forces inside the friction cones were found "
+            "to hold the weight"
         )
     return (
         f"the CoM projection is {-margin:.4f} m outside the static CoM region: no contact "
