@@ -125,3 +125,11 @@ def test_a_long_received_value_is_cut(tmp_path: Path) -> None:
     )
     assert "... (5002 characters); write it as `key: value` lines" in message
     assert len(message) < 250
+
+
+def test_an_unknown_top_level_key_is_located(tmp_path: Path) -> None:
+    """A misspelt section (`fricton`) is named with its line."""
+    path = _write(tmp_path, BOX.replace("MU", "0.5") + "fricton: {model: exact}\n")
+    with pytest.raises(ScenarioError) as caught:
+        load_scenario(path)
+    assert str(caught.value).startswith(f"{path}, line 5: top-level key 'fricton' must be one of")

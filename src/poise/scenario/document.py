@@ -33,6 +33,8 @@ _EXPONENT_FLOAT: Final[re.Pattern[str]] = re.compile(
 _FIELD_PATH: Final[re.Pattern[str]] = re.compile(r"^[A-Za-z_]\w*(?:\.[A-Za-z_]\w*|\[\d+\])*")
 """The dotted field path a scenario error message starts with, ``contacts[0].mu``."""
 _LAST_PART: Final[re.Pattern[str]] = re.compile(r"(?:\.[A-Za-z_]\w*|\[\d+\])$")
+_TOP_LEVEL_KEY: Final[re.Pattern[str]] = re.compile(r"^top-level key '([^']+)'")
+"""An unknown top-level key, named so by :func:`poise.scenario.load.parse_scenario`."""
 
 
 class _ScenarioLoader(yaml.SafeLoader):
@@ -121,10 +123,10 @@ def locate_error(error: ScenarioError, source: Path | None, lines: Mapping[str, 
     a known field the message is returned unchanged.
     """
     message = str(error)
-    match = _FIELD_PATH.match(message)
+    match = _TOP_LEVEL_KEY.match(message) or _FIELD_PATH.match(message)
     if source is None or match is None or message.startswith(f"{source}, line "):
         return message
-    path = match.group(0)
+    path = match.group(match.lastindex or 0)
     while path and path not in lines:
         shorter = _LAST_PART.sub("", path)
         if shorter == path:
