@@ -142,6 +142,19 @@ def test_motion_scene_samples_the_record(mannequin: Mannequin, record: Trajector
     assert all(frame["zmp"] is None for frame in scene["frames"])
 
 
+def test_motion_scene_draws_only_the_loaded_contacts(
+    mannequin: Mannequin, record: TrajectoryRecord
+) -> None:
+    """The left sole, unloaded in the last sample, loses its surface and cone there only."""
+    measures = compute_motion_measures(mannequin, record)
+    scene = build_motion_scene(mannequin, record, measures, {"l_sole": 0.5, "r_sole": 0.5}, 10.0)
+    first, last = scene["frames"][0], scene["frames"][-1]
+    assert [surface["name"] for surface in first["surfaces"]] == ["l_sole", "r_sole"]
+    assert [cone["name"] for cone in first["cones"]] == ["l_sole", "r_sole"]
+    assert [surface["name"] for surface in last["surfaces"]] == ["r_sole"]
+    assert [cone["name"] for cone in last["cones"]] == ["r_sole"]
+
+
 def test_scene_indices_cover_the_motion_and_end_on_the_last_sample() -> None:
     """Sampling 0..1 s at 4 frames/s picks 0, 0.25, 0.5, 0.75 s and the last sample."""
     times = np.linspace(0.0, 1.0, 101)

@@ -29,7 +29,7 @@ from poise.report.canvas import save_figure
 from poise.report.figure_time_series import plot_contact_forces, plot_joint_torques, plot_margins
 from poise.report.figure_trajectory import plot_ground_trajectories
 from poise.report.html import write_report
-from poise.report.motion_measures import MotionMeasures, compute_motion_measures
+from poise.report.motion_measures import LOADED_FORCE, MotionMeasures, compute_motion_measures
 from poise.report.scene import build_scene
 from poise.simulate.record import TrajectoryRecord
 from poise.simulate.simulator import SimulationResult
@@ -116,16 +116,26 @@ def build_motion_scene(
     friction: Mapping[str, float],
     rate: float = SCENE_RATE,
 ) -> dict[str, Any]:
-    """Return the scene of the motion sampled at ``rate`` [frame/s] (module docstring)."""
+    """Return the scene of the motion sampled at ``rate`` [frame/s] (module docstring).
+
+    Each frame draws the sites loaded at that sample (normal force above
+    :data:`~poise.report.motion_measures.LOADED_FORCE`): their surfaces, friction
+    cones and force arrows.
+    """
     indices = compute_scene_indices(np.asarray(record.time), rate)
     zmp = np.asarray(record.zmp)
+    # Only the sites that bear load at a frame are drawn there, with their cones: a
+    # seat contact left behind (sit-to-stand) or a swing foot is no contact any more.
     return build_scene(
         mannequin,
         np.asarray(record.configuration)[indices],
         times=np.asarray(record.time)[indices],
-        contact_sites=measures.sites,
         contact_wrenches=[
-            {site: np.asarray(record.contact_wrenches[site][k]) for site in measures.sites}
+            {
+                site: np.asarray(record.contact_wrenches[site][k])
+                for site in measures.sites
+                if measures.normal_forces[site][k] > LOADED_FORCE
+            }
             for k in indices
         ],
         friction={site: float(friction[site]) for site in measures.sites},
