@@ -18,6 +18,7 @@ from poise.posturography import (
     compute_combined_cop,
     compute_cop,
     compute_sway_analysis,
+    detrend_cop,
     lowpass_recording,
     read_c3d_force_plates,
     read_force_plates,
@@ -210,3 +211,18 @@ def test_conditioning_and_selection_refuse_bad_arguments() -> None:
         lowpass_recording(recording, 10.0, "4")  # type: ignore[arg-type]
     with pytest.raises(DataError, match=r"plate number must be in 1..1 .* got '1'"):
         select_plate((recording,), "1")  # type: ignore[arg-type]
+
+
+def test_a_trajectory_with_many_gaps_names_the_first_and_counts_the_rest() -> None:
+    """200 one-sample gaps give a short message: five intervals and a count, not 200 of them."""
+    rate, count = 100.0, 2000
+    time = np.arange(count) / rate
+    cop = np.column_stack([0.01 * np.sin(time), 0.01 * np.cos(time), np.zeros(count)])
+    cop[5::10] = math.nan
+    trajectory = _trajectory(cop, rate)
+    assert len(trajectory.gaps) == 200
+    with pytest.raises(DataError, match="and 195 more gaps") as raised:
+        compute_sway_analysis(trajectory)
+    assert len(str(raised.value)) < 400
+    with pytest.raises(DataError, match=r"200 gap\(s\), the first in \[0.050, 0.050\] s"):
+        detrend_cop(trajectory)

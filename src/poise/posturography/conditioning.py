@@ -133,9 +133,10 @@ def detrend_cop(
     if kind not in ("constant", "linear"):
         raise DataError(f"kind must be 'constant' or 'linear', got {kind!r}")
     if trajectory.has_gaps():
+        first = trajectory.gaps[0]
         raise DataError(
-            f"the trajectory has gaps {[(g.start, g.end) for g in trajectory.gaps]} s; "
-            "detrend a window without gaps"
+            f"the trajectory has {len(trajectory.gaps)} gap(s), the first in "
+            f"[{first.start:.3f}, {first.end:.3f}] s; detrend a window without gaps"
         )
     cop = np.array(trajectory.cop)
     cop[:, :2] = scipy_signal.detrend(cop[:, :2], axis=0, type=kind)

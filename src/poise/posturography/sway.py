@@ -46,6 +46,7 @@ __all__ = [
     "compute_sway_analysis",
 ]
 
+LISTED_GAPS: Final[int] = 5  # [-], gaps named in an error message (then a count)
 MINIMUM_SAMPLES: Final[int] = 8  # [-], fewest samples of a trajectory (Welch's spectrum needs 8)
 MINIMUM_SWAY: Final[float] = float(np.sqrt(NEGLIGIBLE_POWER))  # [m], 0.1 nm: a still CoP
 
@@ -124,7 +125,10 @@ def compute_sway_analysis(
             f"{trajectory.time.size}; choose a longer window"
         )
     if trajectory.has_gaps():
-        spans = ", ".join(f"[{g.start:.3f}, {g.end:.3f}] s" for g in trajectory.gaps)
+        shown = trajectory.gaps[:LISTED_GAPS]
+        spans = ", ".join(f"[{g.start:.3f}, {g.end:.3f}] s" for g in shown)
+        if len(trajectory.gaps) > len(shown):
+            spans += f" and {len(trajectory.gaps) - len(shown)} more gaps"
         raise DataError(
             f"the centre of pressure is undefined (normal load below "
             f"{trajectory.force_threshold} N) during {spans}; choose a window without gaps"
