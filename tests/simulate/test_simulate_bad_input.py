@@ -19,6 +19,7 @@ from humanoid_model import build_humanoid
 from poise.control.controller import WholeBodyController
 from poise.control.tasks.posture_task import PostureTask
 from poise.errors import DataError, ModelError, ShapeError, SimulationError
+from poise.simulate.engines import PinocchioEngine, build_box
 from poise.simulate.engines.base import EngineStep
 from poise.simulate.ideal import integrate_ideal
 from poise.simulate.record import TrajectoryRecord, load_record
@@ -256,3 +257,12 @@ def test_a_controller_that_is_not_one_is_named() -> None:
         SimulationError, match="controller must be a WholeBodyController, got Model"
     ):
         simulate(HUMANOID.model, HUMANOID.configuration, duration=0.01)  # type: ignore[arg-type]
+
+
+def test_an_engine_of_another_body_is_named() -> None:
+    """An engine built for a box cannot run the humanoid's controller: both sizes are given."""
+    engine = PinocchioEngine(build_box(10.0, (0.2, 0.1, 0.05)))
+    with pytest.raises(
+        SimulationError, match=rf"nq = 7, nv = 6, but the controller's has nq = {NQ}"
+    ):
+        _run(engine=engine)

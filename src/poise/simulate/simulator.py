@@ -410,6 +410,16 @@ def simulate(
     result: ControlStepResult | None = None
     engine_step: EngineStep | None = None
     if not isinstance(engine, str):
+        engine_model = getattr(getattr(engine, "mannequin", None), "model", None)
+        if isinstance(engine_model, pin.Model) and (
+            engine_model.nq,
+            engine_model.nv,
+        ) != (model.nq, model.nv):
+            raise SimulationError(
+                f"engine {engine.name!r} simulates a model with nq = {engine_model.nq}, nv = "
+                f"{engine_model.nv}, but the controller's has nq = {model.nq}, nv = {model.nv}; "
+                "build the engine and the controller from the same mannequin"
+            )
         engine.reset(q, v)
     integrated = 0  # time steps integrated
     start = clock.perf_counter()
