@@ -226,3 +226,28 @@ def test_a_trajectory_with_many_gaps_names_the_first_and_counts_the_rest() -> No
     assert len(str(raised.value)) < 400
     with pytest.raises(DataError, match=r"200 gap\(s\), the first in \[0.050, 0.050\] s"):
         detrend_cop(trajectory)
+
+
+@pytest.mark.parametrize("band", [(0.15,), 5.0, ("low", "high")])
+def test_a_band_that_is_not_two_frequencies_is_named(band: object) -> None:
+    """band must be (low, high) Hz: a 1-tuple, a scalar or text is a DataError naming band."""
+    (recording,) = read_force_plates(EXAMPLE_RECORDING)
+    with pytest.raises(DataError, match="band must be two frequencies"):
+        compute_sway_analysis(compute_cop(recording), band=band)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(
+    ("duration", "fragment"), [("10", "finite number"), (0.01, "holds 1 samples")]
+)
+def test_a_bad_segment_duration_is_named(duration: object, fragment: str) -> None:
+    """segment_duration as text, or too short for a spectrum, names segment_duration."""
+    (recording,) = read_force_plates(EXAMPLE_RECORDING)
+    with pytest.raises(DataError, match=f"segment_duration.*{fragment}"):
+        compute_sway_analysis(compute_cop(recording), segment_duration=duration)  # type: ignore[arg-type]
+
+
+def test_a_window_given_as_text_is_named() -> None:
+    """window("begin", "end") is a DataError, not a NumPy ufunc error."""
+    (recording,) = read_force_plates(EXAMPLE_RECORDING)
+    with pytest.raises(DataError, match="window start and end must be times in seconds"):
+        compute_cop(recording).window("begin", "end")  # type: ignore[arg-type]

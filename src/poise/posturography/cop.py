@@ -148,6 +148,12 @@ class CopTrajectory:
         Raises:
             DataError: the window is empty, reversed or holds fewer than 2 samples.
         """
+        try:
+            start, end = float(start), float(end)
+        except (TypeError, ValueError):
+            raise DataError(
+                f"window start and end must be times in seconds, got {start!r} and {end!r}"
+            ) from None
         if not end > start:
             raise DataError(f"window end must be > start, got start={start} s, end={end} s")
         keep = (self.time >= start) & (self.time <= end)

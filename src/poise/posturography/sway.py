@@ -21,6 +21,7 @@ from poise.posturography.sway_frequency import (
     DEFAULT_SEGMENT_DURATION,
     NEGLIGIBLE_POWER,
     PowerSpectrum,
+    check_band,
     compute_power_spectrum,
     compute_spectral_measures,
 )
@@ -114,6 +115,16 @@ def compute_sway_analysis(
             fix), does not move (:data:`MINIMUM_SWAY`), or the band does not fit the
             record.
     """
+    check_band(band)
+    if not (
+        isinstance(segment_duration, (int, float))
+        and np.isfinite(segment_duration)
+        and segment_duration > 0.0
+    ):
+        raise DataError(
+            f"segment_duration must be a finite number of seconds > 0, got {segment_duration!r}; "
+            f"the default is {DEFAULT_SEGMENT_DURATION} s"
+        )
     if not isinstance(trajectory, CopTrajectory):
         raise DataError(
             f"trajectory must be a CopTrajectory, got {type(trajectory).__name__}; compute it "

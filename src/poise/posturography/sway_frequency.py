@@ -22,15 +22,18 @@ __all__ = [
     "BAND_EDGE_TOLERANCE",
     "DEFAULT_BAND",
     "DEFAULT_SEGMENT_DURATION",
+    "MINIMUM_SEGMENT_SAMPLES",
     "NEGLIGIBLE_POWER",
     "PowerSpectrum",
     "SpectralMeasures",
+    "check_band",
     "compute_power_spectrum",
     "compute_spectral_measures",
 ]
 
 DEFAULT_BAND: Final[tuple[float, float]] = (0.15, 5.0)  # [Hz]
 DEFAULT_SEGMENT_DURATION: Final[float] = 10.0  # [s], Welch segment; 0.1 Hz resolution
+MINIMUM_SEGMENT_SAMPLES: Final[int] = 8  # [-], fewest samples of a Welch segment
 BAND_EDGE_TOLERANCE: Final[float] = 1e-12  # [Hz], slack on the Nyquist edge of the band
 NEGLIGIBLE_POWER: Final[float] = 1e-20  # [m²], i.e. 0.1 nm RMS: below it a coordinate is still
 """Band power below which the power frequencies are undefined (reported as ``nan``)."""
@@ -85,6 +88,17 @@ class SpectralMeasures:
     frequency_dispersion: float
 
 
+def check_band(band: object) -> tuple[float, float]:
+    """Return ``band`` as ``(low, high)`` [Hz]; raise :class:`DataError` unless two numbers."""
+    try:
+        low, high = (float(value) for value in band)  # type: ignore[attr-defined]
+    except (TypeError, ValueError):
+        raise DataError(
+            f"band must be two frequencies (low, high) in Hz, got {band!r}; e.g. {DEFAULT_BAND}"
+        ) from None
+    return low, high
+
+
 def compute_power_spectrum(
     values: np.ndarray, sampling_rate: float, segment_duration: float = DEFAULT_SEGMENT_DURATION
 ) -> PowerSpectrum:
@@ -107,6 +121,12 @@ def compute_power_spectrum(
             f"and {segment_duration} s"
         )
     segment = int(min(data.size, round(segment_duration * sampling_rate)))
+    if segment < MINIMUM_SEGMENT_SAMPLES:
+        raise DataError(
+            f"segment_duration {segment_duration} s holds {segment} samples at "
+            f"{sampling_rate:.6g} Hz; use at least {MINIMUM_SEGMENT_SAMPLES / sampling_rate:.3g} s "
+            f"({MINIMUM_SEGMENT_SAMPLES} samples; the default is {DEFAULT_SEGMENT_DURATION} s)"
+        )
     frequency, density = scipy_signal.welch(
         data, fs=sampling_rate, window="hann", nperseg=segment, detrend="constant"
     )
@@ -121,7 +141,7 @@ def compute_spectral_measures(
     Raises:
         DataError: the band is empty, reversed or beyond Nyquist.
     """
-    low, high = float(band[0]), float(band[1])
+    low, high = check_band(band)
     frequency, density = spectrum.frequency, spectrum.density
     if not 0.0 <= low < high <= frequency[-1] + BAND_EDGE_TOLERANCE:
         raise DataError(
