@@ -75,7 +75,7 @@ def test_support_region_figure_draws_the_given_points_and_the_margin(tmp_path: P
     # XCoM (0.9, 0.2) in the square of half side 1: nearest edge x = 1, distance 0.1 m
     xcom_margin = _artist(figure, "xcom_margin")
     np.testing.assert_allclose(xcom_margin.get_xydata(), [[0.9, 0.2], [1.0, 0.2]], atol=1e-12)
-    assert xcom_margin.get_label() == "XCoM margin (margin of stability) = 100.0 mm"
+    assert xcom_margin.get_label() == "margin of stability (XCoM) = 100.0 mm"
 
 
 def test_support_region_margin_is_negative_outside(tmp_path: Path) -> None:
@@ -313,7 +313,7 @@ def test_support_region_tells_the_two_margins_apart() -> None:
     com_margin, xcom_margin = _artist(figure, "com_margin"), _artist(figure, "xcom_margin")
     assert (com_margin.get_linestyle(), xcom_margin.get_linestyle()) == ("--", ":")
     assert com_margin.get_label().startswith("CoM margin = ")
-    assert xcom_margin.get_label().startswith("XCoM margin (margin of stability) = ")
+    assert xcom_margin.get_label().startswith("margin of stability (XCoM) = ")
 
 
 def test_joint_torques_legend_stays_off_the_curves() -> None:
@@ -368,3 +368,25 @@ def test_equal_contact_forces_and_torques_both_stay_visible() -> None:
     for figure in (forces, torques):
         for line in figure.axes[0].lines[:2]:
             assert _colour_share(figure, to_hex(line.get_color())) > GAP_SHARE, line.get_gid()
+
+
+@pytest.mark.parametrize("shape", ["tall", "wide"])
+def test_ground_figures_keep_the_legend_off_the_axes(shape: str) -> None:
+    """The support and trajectory legends stand beside the axes, whole, over no region."""
+    region = SQUARE * ([0.13, 0.14] if shape == "tall" else [0.9, 0.4])
+    point = [0.0, 0.0]
+    times = np.linspace(0.0, 1.0, 11)
+    path = np.column_stack([0.05 * times, np.zeros_like(times)])
+    figures = [
+        plot_support_region(region, point, static_com_region=region, cop=point, xcom=point),
+        plot_ground_trajectories(times, path, path, [region], phase_changes=[(0.5, "lift off")]),
+    ]
+    for figure in figures:
+        renderer = FigureCanvasAgg(figure).get_renderer()
+        figure.draw(renderer)
+        axes = figure.axes[0]
+        legend = axes.get_legend().get_window_extent(renderer)
+        assert not legend.overlaps(axes.get_window_extent(renderer))
+        whole = axes.get_tightbbox(renderer)
+        assert whole.x0 >= 0.0 and whole.y0 >= 0.0
+        assert whole.x1 <= figure.bbox.width and whole.y1 <= figure.bbox.height

@@ -21,6 +21,8 @@ __all__ = [
     "DEFAULT_SIZE",
     "DOTS_PER_INCH",
     "FIGURE_FORMATS",
+    "GROUND_AXES_LEFT",
+    "GROUND_AXES_RIGHT",
     "create_figure",
     "finish_ground_axes",
     "save_figure",
@@ -29,6 +31,8 @@ __all__ = [
 DOTS_PER_INCH: Final[int] = 100  # [pixel/inch] of every saved PNG
 DEFAULT_SIZE: Final[tuple[int, int]] = (800, 600)  # [pixel] width, height
 FIGURE_FORMATS: Final[tuple[str, ...]] = ("png", "svg")
+GROUND_AXES_LEFT: Final[float] = 0.12  # [figure width] room for the y ticks and label
+GROUND_AXES_RIGHT: Final[float] = 0.62  # [figure width] right edge of ground axes; legend after
 
 
 def create_figure(size: tuple[int, int] = DEFAULT_SIZE) -> Figure:
@@ -50,7 +54,8 @@ def finish_ground_axes(axes: Any, points: np.ndarray, title: str) -> None:
     """Frame ``points`` (k, 2) [m] on equal x–y ground axes; add labels, title, grid, legend.
 
     The limits are the points' bounding box padded by a tenth of its larger side
-    plus 1 cm.
+    plus 1 cm. The legend stands right of the axes, in the figure's right part
+    (:data:`GROUND_AXES_RIGHT`).
     """
     low, high = points.min(axis=0), points.max(axis=0)
     pad = 0.1 * float(np.max(high - low)) + 0.01
@@ -61,7 +66,11 @@ def finish_ground_axes(axes: Any, points: np.ndarray, title: str) -> None:
     axes.set_ylabel("y [m]")
     axes.set_title(title)
     axes.grid(True, alpha=0.3)
-    axes.legend(loc="best", fontsize="small")
+    # Beside the axes, not over them: inside, the legend would hide a region's
+    # corner or a path. The equal axes keep to the left part, against its right side.
+    axes.figure.subplots_adjust(left=GROUND_AXES_LEFT, right=GROUND_AXES_RIGHT)
+    axes.set_anchor("E")
+    axes.legend(loc="center left", bbox_to_anchor=(1.02, 0.5), fontsize="small")
 
 
 def save_figure(

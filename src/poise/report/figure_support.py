@@ -33,7 +33,7 @@ body at rest has its CoM projection, CoP, ZMP and XCoM at one place) stay visibl
 nested markers."""
 _POINT_LAYER = 3.0  # matplotlib zorder of the first (largest) marker, over the regions
 _MARGIN_STYLES = {"com": "--", "xcom": ":"}
-_MARGIN_LABELS = {"com": "CoM margin", "xcom": "XCoM margin (margin of stability)"}
+_MARGIN_LABELS = {"com": "CoM margin", "xcom": "margin of stability (XCoM)"}
 
 
 def compute_nearest_boundary_point(polygon: Any, point: Any) -> np.ndarray:
