@@ -251,3 +251,13 @@ def test_a_window_given_as_text_is_named() -> None:
     (recording,) = read_force_plates(EXAMPLE_RECORDING)
     with pytest.raises(DataError, match="window start and end must be times in seconds"):
         compute_cop(recording).window("begin", "end")  # type: ignore[arg-type]
+
+
+def test_read_force_plates_names_unknown_or_misplaced_options(tmp_path: Path) -> None:
+    """rate= (for sampling_rate=) is named with the accepted options; a C3D refuses text options."""
+    with pytest.raises(DataError, match=r"unknown options \['rate'\].*'sampling_rate'"):
+        read_force_plates(EXAMPLE_RECORDING, rate=100.0)
+    path = tmp_path / "trial.c3d"
+    path.write_bytes(C3D_BYTES)
+    with pytest.raises(DataError, match=r"do not apply to it"):
+        read_force_plates(path, sampling_rate=100.0)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -27,11 +28,28 @@ def read_force_plates(path: str | Path, **text_options: Any) -> tuple[ForcePlate
     ``text_options`` go to :func:`~poise.posturography.text_export.read_text_export`.
 
     Raises:
-        DataError: unknown file kind, or any reading error of the readers.
+        DataError: unknown file kind, an unknown option or one given for a C3D file,
+            or any reading error of the readers.
     """
     file_path = Path(path)
     suffix = file_path.suffix.lower()
+    accepted = [
+        name
+        for name, parameter in inspect.signature(read_text_export).parameters.items()
+        if parameter.kind is inspect.Parameter.KEYWORD_ONLY
+    ]
+    unknown = sorted(set(text_options) - set(accepted))
+    if unknown:
+        raise DataError(
+            f"read_force_plates got unknown options {unknown}; the text-export options are "
+            f"{accepted}"
+        )
     if suffix == ".c3d":
+        if text_options:
+            raise DataError(
+                f"{file_path.name} is a C3D file, which carries its own rates, units and plate "
+                f"geometry; the text-export options {sorted(text_options)} do not apply to it"
+            )
         return read_c3d_force_plates(file_path)
     if suffix in TEXT_SUFFIXES:
         return (read_text_export(file_path, **text_options),)
