@@ -133,3 +133,13 @@ def test_an_unknown_top_level_key_is_located(tmp_path: Path) -> None:
     with pytest.raises(ScenarioError) as caught:
         load_scenario(path)
     assert str(caught.value).startswith(f"{path}, line 5: top-level key 'fricton' must be one of")
+
+
+def test_a_merged_key_may_be_overridden(tmp_path: Path) -> None:
+    """`<<: *foot` then `site:` overrides the merged site: not a duplicate key."""
+    text = (
+        "version: 1\nbody:\n  mannequin: {stature: 1.75, mass: 75.0}\ncontacts:\n"
+        "  - &foot {type: site, site: l_sole, mu: 0.7}\n  - {<<: *foot, site: r_sole}\n"
+    )
+    scenario = load_scenario(_write(tmp_path, text))
+    assert [(c.site, c.mu) for c in scenario.contacts] == [("l_sole", 0.7), ("r_sole", 0.7)]

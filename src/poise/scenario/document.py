@@ -42,9 +42,12 @@ class _ScenarioLoader(yaml.SafeLoader):
 
     def construct_mapping(self, node: yaml.Node, deep: bool = False) -> dict[Any, Any]:
         if isinstance(node, yaml.MappingNode):
-            self.flatten_mapping(node)
+            # The keys written in this mapping; a key merged in with `<<: *anchor` may be
+            # overridden here, as YAML allows.
             seen: dict[Hashable, yaml.Node] = {}
             for key_node, _ in node.value:
+                if key_node.tag == "tag:yaml.org,2002:merge":
+                    continue
                 key = self.construct_object(key_node, deep=deep)
                 if not isinstance(key, Hashable):
                     continue  # the base class reports the unhashable key
@@ -89,8 +92,11 @@ def read_document(text: str, source: Path) -> tuple[Any, dict[str, int]]:
     the column for a syntax error, and the lines of a key written twice.
     """
     loader = _ScenarioLoader(text)
+    lines: dict[str, int] = {}
     try:
         node = loader.get_single_node()
+        if node is not None:  # before construction, which merges `<<:` entries in place
+            _record_lines(node, "", lines, set())
         document = None if node is None else loader.construct_document(node)
     except yaml.MarkedYAMLError as error:
         mark = error.problem_mark or error.context_mark
@@ -108,9 +114,6 @@ def read_document(text: str, source: Path) -> tuple[Any, dict[str, int]]:
         raise ScenarioError(f"scenario file {str(source)!r}: {error}") from error
     finally:
         loader.dispose()
-    lines: dict[str, int] = {}
-    if node is not None:
-        _record_lines(node, "", lines, set())
     return document, lines
 
 
