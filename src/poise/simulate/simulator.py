@@ -369,6 +369,16 @@ def simulate(
             f"controller must be a WholeBodyController, got {type(controller).__name__}; build "
             "one with WholeBodyController.from_mannequin(mannequin, tasks, contacts)"
         )
+    for name, function in (("progress", progress), ("external_wrenches", external_wrenches)):
+        if function is not None and not callable(function):
+            raise SimulationError(
+                f"{name} must be a function or None, got {type(function).__name__}"
+                + (
+                    "; wrap the wrenches as lambda time, step: {frame: wrench}"
+                    if name == "external_wrenches"
+                    else ""
+                )
+            )
     _check_time_step(time_step, duration)
     _check_record_period(record_period)
     _check_names(stop_on_events, "stop_on_events", EVENT_KINDS)
