@@ -270,7 +270,7 @@ def test_an_engine_of_another_body_is_named() -> None:
 
 def test_callbacks_that_are_not_functions_are_named() -> None:
     """A dict of wrenches instead of a function of time is refused with the fix."""
-    with pytest.raises(SimulationError, match="external_wrenches must be a function .*lambda"):
+    with pytest.raises(SimulationError, match=r"external_wrenches must be a function .*lambda"):
         _run(external_wrenches={"left_sole": np.zeros(6)})
     with pytest.raises(SimulationError, match="progress must be a function or None, got bool"):
         _run(progress=True)
