@@ -225,3 +225,11 @@ def test_no_command_is_a_usage_error(capsys) -> None:
     assert (
         captured.err.splitlines()[-1] == "poise: error: a COMMAND is required; see the list above"
     )
+
+
+def test_analyze_figure_into_a_new_folder_creates_it(capsys, tmp_path: Path) -> None:
+    """--figure new/sub/x.png creates the folders, as --report does, and says where."""
+    target = tmp_path / "new" / "sub" / "x.png"
+    assert _status(["analyze", "ladder", "--figure", str(target)]) == 0
+    assert capsys.readouterr().out.splitlines()[-1] == f"figure: {target}"
+    assert target.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

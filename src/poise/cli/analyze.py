@@ -115,6 +115,7 @@ def _write_figure(report: BalanceReport, built: BuiltScenario, path: Path) -> No
     axes.set_aspect("equal", adjustable="datalim")
     axes.legend(loc="best", fontsize="small")
     axes.set_title("statically balanced" if report.statically_balanced else "not balanced")
+    path.parent.mkdir(parents=True, exist_ok=True)  # as --report and --urdf do
     figure.savefig(path, dpi=120)
     pyplot.close(figure)
 
