@@ -143,3 +143,24 @@ def test_a_merged_key_may_be_overridden(tmp_path: Path) -> None:
     )
     scenario = load_scenario(_write(tmp_path, text))
     assert [(c.site, c.mu) for c in scenario.contacts] == [("l_sole", 0.7), ("r_sole", 0.7)]
+
+
+def test_a_number_as_a_key_is_named(tmp_path: Path) -> None:
+    """`1: 2` at the top level names the key, not the whole document."""
+    path = _write(tmp_path, "version: 1\n1: 2\n" + BOX.replace("MU", "0.5").split("\n", 1)[1])
+    with pytest.raises(ScenarioError) as caught:
+        load_scenario(path)
+    assert str(caught.value) == (
+        "scenario keys must be names, got 1; write the key as a name, or quote it"
+    )
+
+
+def test_two_documents_say_so(tmp_path: Path) -> None:
+    """A second `---` document is reported as such, with its line."""
+    path = _write(tmp_path, "---\nversion: 1\n---\nversion: 2\n")
+    with pytest.raises(ScenarioError) as caught:
+        load_scenario(path)
+    assert str(caught.value).endswith(
+        "got a syntax error at line 3, column 1: expected a single document in the stream, "
+        "but found another document; fix the text there"
+    )

@@ -102,6 +102,8 @@ def read_document(text: str, source: Path) -> tuple[Any, dict[str, int]]:
         mark = error.problem_mark or error.context_mark
         where = "" if mark is None else f" at line {mark.line + 1}, column {mark.column + 1}"
         problem = error.problem or error.context or "unreadable text"
+        if error.problem and error.context and error.context.startswith("expected"):
+            problem = f"{error.context}, {error.problem}"  # "expected a single document ..."
         raise ScenarioError(
             f"scenario file {str(source)!r} must be valid YAML, got a syntax error{where}: "
             f"{problem}; fix the text there"

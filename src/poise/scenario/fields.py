@@ -71,8 +71,11 @@ def require(mapping: Mapping[str, Any], key: str, path: str, expected: str) -> A
 
 def read_mapping(value: Any, path: str, expected: str = "a mapping") -> Mapping[str, Any]:
     """Return ``value`` if it is a mapping with string keys."""
-    if not isinstance(value, Mapping) or not all(isinstance(key, str) for key in value):
+    if not isinstance(value, Mapping):
         raise fail(path, expected, value, "write it as `key: value` lines")
+    for key in value:
+        if not isinstance(key, str):
+            raise fail(f"{path} keys", "names", key, "write the key as a name, or quote it")
     return value
 
 
