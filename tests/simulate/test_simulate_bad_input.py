@@ -274,3 +274,12 @@ def test_callbacks_that_are_not_functions_are_named() -> None:
         _run(external_wrenches={"left_sole": np.zeros(6)})
     with pytest.raises(SimulationError, match="progress must be a function or None, got bool"):
         _run(progress=True)
+
+
+def test_the_summary_of_a_fall_is_strict_json() -> None:
+    """Without contacts the CoM margin is undefined: the summary says null, never NaN."""
+    falling = simulate(WholeBodyController(HUMANOID.model), HUMANOID.configuration, duration=0.01)
+    summary = falling.summary()
+    assert math.isnan(falling.min_com_margin)
+    assert summary["min_com_margin"] is None
+    json.dumps(summary, allow_nan=False)  # raises ValueError on any NaN or inf

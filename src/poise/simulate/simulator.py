@@ -85,6 +85,11 @@ class SimulationTiming:
     realtime_factor: float
 
 
+def _json_number(value: float) -> float | None:
+    """Return ``value``, or ``None`` when it is NaN or infinite (JSON has neither)."""
+    return value if math.isfinite(value) else None
+
+
 @dataclass(frozen=True)
 class SimulationResult:
     """The record, the events, the count of relaxed QP steps and the timing."""
@@ -110,13 +115,15 @@ class SimulationResult:
         """Return the JSON-ready summary: engine, duration, tasks, margins, events, timing.
 
         Task errors are norms of :math:`x^* - x` in the task's units (m, rad, …);
-        force tasks, which have no such quantity, are left out.
+        force tasks, which have no such quantity, are left out. A measure that is
+        undefined (no CoM margin ever defined, an infinite real-time factor) is
+        ``None``, JSON's null: JSON has no NaN.
         """
         tasks = [
             {
                 "name": name,
-                "final_error": float(np.linalg.norm(error)),
-                "max_error": float(self.max_task_errors.get(name, float("nan"))),
+                "final_error": _json_number(float(np.linalg.norm(error))),
+                "max_error": _json_number(float(self.max_task_errors.get(name, float("nan")))),
             }
             for name, error in self.final_task_errors.items()
             if np.asarray(error).size
@@ -126,14 +133,14 @@ class SimulationResult:
             "engine": self.engine,
             "duration": self.duration,
             "tasks": tasks,
-            "min_com_margin": self.min_com_margin,
-            "max_slip": self.max_slip,
+            "min_com_margin": _json_number(self.min_com_margin),
+            "max_slip": _json_number(self.max_slip),
             "events": [event.as_dict() for event in self.events],
             "qp_failures": self.qp_failures,
             "timing": {
-                "controller_step_median_ms": timing.controller_step_median_ms,
-                "controller_step_p95_ms": timing.controller_step_p95_ms,
-                "realtime_factor": timing.realtime_factor,
+                "controller_step_median_ms": _json_number(timing.controller_step_median_ms),
+                "controller_step_p95_ms": _json_number(timing.controller_step_p95_ms),
+                "realtime_factor": _json_number(timing.realtime_factor),
             },
         }
 
