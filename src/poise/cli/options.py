@@ -13,6 +13,7 @@ import argparse
 import math
 from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import Final
 
 __all__ = [
     "FIGURE_SUFFIXES",
@@ -21,7 +22,7 @@ __all__ = [
     "positive_number",
 ]
 
-FIGURE_SUFFIXES: tuple[str, ...] = (".png", ".svg", ".pdf", ".jpg", ".jpeg", ".eps", ".tif")
+FIGURE_SUFFIXES: Final[tuple[str, ...]] = (".png", ".svg", ".pdf", ".jpg", ".jpeg", ".eps", ".tif")
 """Figure files the Matplotlib back-end ``Agg`` writes, chosen by the file's suffix."""
 
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, Final
 
 from poise.errors import ScenarioError
 from poise.scenario.document import locate_error, read_document
@@ -42,7 +42,7 @@ from poise.scenario.sections import CORE_SECTIONS, SECTION_READERS
 
 __all__ = ["SCENARIO_SUFFIXES", "load_scenario", "parse_scenario"]
 
-SCENARIO_SUFFIXES = (".yaml", ".yml")
+SCENARIO_SUFFIXES: Final[tuple[str, ...]] = (".yaml", ".yml")
 """Suffixes of scenario files."""
 
 SEXES = ("male", "female")
