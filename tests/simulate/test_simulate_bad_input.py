@@ -283,3 +283,33 @@ def test_the_summary_of_a_fall_is_strict_json() -> None:
     assert math.isnan(falling.min_com_margin)
     assert summary["min_com_margin"] is None
     json.dumps(summary, allow_nan=False)  # raises ValueError on any NaN or inf
+
+
+def test_a_json_record_is_strict_json_and_keeps_nan_and_inf(tmp_path: Path) -> None:
+    """NaN CoPs and an infinite margin are written as strict JSON and read back unchanged."""
+    rows = 3
+    cop = np.zeros((rows, 3))
+    cop[1] = math.nan
+    margins = np.array([0.1, -math.inf, math.inf])
+    record = TrajectoryRecord(
+        np.arange(rows) * 0.01,
+        np.zeros((rows, NQ)),
+        np.zeros((rows, NV)),
+        np.zeros((rows, NV - 6)),
+        {"left": np.zeros((rows, 6))},
+        np.zeros((rows, 3)),
+        cop,
+        np.zeros((rows, 3)),
+        margins,
+        ("solved",) * rows,
+    )
+    path = record.save(tmp_path / "record.json")
+
+    def refuse(constant: str) -> None:
+        raise AssertionError(f"non-standard JSON constant {constant}")
+
+    json.loads(path.read_text(encoding="utf-8"), parse_constant=refuse)
+    loaded = load_record(path)
+    np.testing.assert_array_equal(loaded.cop, cop)
+    np.testing.assert_array_equal(loaded.com_margin, margins)
+    np.testing.assert_array_equal(loaded.xcom_margin, np.full(rows, math.nan))

@@ -11,6 +11,9 @@ support polygon (the static CoM region when the contacts are not coplanar);
 :math:`c + \dot c/\omega_0`, :math:`\omega_0 = \sqrt{g/h}` with :math:`h` the CoM
 height above the lowest contact (``nan`` without a support polygon);
 ``qp_status`` (n,) ``"solved"`` or ``"relaxed"``.
+
+The JSON file is strict JSON: ``nan`` is written ``null`` and ``±inf`` as the
+strings ``"inf"`` and ``"-inf"``; :func:`load_record` reads them back.
 """
 
 from __future__ import annotations
@@ -42,6 +45,20 @@ _ARRAYS = (
 )
 _FORMATS = (".csv", ".json", ".npz")
 _RANKS = {name: 1 if name in ("time", "com_margin", "xcom_margin") else 2 for name in _ARRAYS}
+
+
+def _json_list(array: np.ndarray) -> list[object]:
+    """Return ``array`` as nested lists of strict JSON: NaN as null, ±inf as "inf"/"-inf".
+
+    ``np.array(..., dtype=float)`` reads both back (None as nan, the strings as ±inf).
+    """
+    values = np.asarray(array, dtype=object)
+    numbers = np.asarray(array, dtype=float)
+    values[np.isnan(numbers)] = None
+    values[numbers == np.inf] = "inf"
+    values[numbers == -np.inf] = "-inf"
+    listed: list[object] = values.tolist()
+    return listed
 
 
 def _read_only(array: np.ndarray) -> np.ndarray:
@@ -150,18 +167,16 @@ class TrajectoryRecord:
             return target
         columns = self._columns()
         if suffix == ".json":
-            payload: dict[str, object] = {
-                name: np.asarray(getattr(self, name)).tolist() for name in _ARRAYS
-            }
+            payload: dict[str, object] = {name: _json_list(getattr(self, name)) for name in _ARRAYS}
             payload["contact_wrenches"] = {
-                name: np.asarray(array).tolist() for name, array in self.contact_wrenches.items()
+                name: _json_list(array) for name, array in self.contact_wrenches.items()
             }
             payload["qp_status"] = list(self.qp_status)
             # The widths keep the shape of a record without samples ([] has no columns).
             payload["widths"] = {
                 name: int(getattr(self, name).shape[1]) for name in _ARRAYS if _RANKS[name] == 2
             }
-            target.write_text(json.dumps(payload, allow_nan=True), encoding="utf-8")
+            target.write_text(json.dumps(payload, allow_nan=False), encoding="utf-8")
             return target
         with target.open("w", newline="", encoding="utf-8") as handle:
             writer = csv.writer(handle)
