@@ -261,3 +261,21 @@ def test_read_force_plates_names_unknown_or_misplaced_options(tmp_path: Path) ->
     path.write_bytes(C3D_BYTES)
     with pytest.raises(DataError, match=r"do not apply to it"):
         read_force_plates(path, sampling_rate=100.0)
+
+
+def test_an_excel_export_with_a_byte_order_mark_reads(tmp_path: Path) -> None:
+    """A UTF-8 byte-order mark before the header does not hide the time column."""
+    path = tmp_path / "excel.csv"
+    path.write_bytes(("\ufeff" + "\n".join([HEADER, *_rows()]) + "\n").encode("utf-8"))
+    recording = read_text_export(path)
+    np.testing.assert_allclose(recording.time, [0.0, 0.01, 0.02])
+
+
+def test_a_semicolon_export_with_decimal_commas_is_explained(tmp_path: Path) -> None:
+    """A ;-separated file is pointed to delimiter=';', and then its decimal commas are named."""
+    lines = ["time;Fx;Fy;Fz;Mx;My;Mz", *[f"0,0{k};0;0;700,5;0;0;0" for k in range(3)]]
+    path = _export(tmp_path, lines)
+    with pytest.raises(DataError, match="pass delimiter=';'"):
+        read_text_export(path)
+    with pytest.raises(DataError, match="'Fz' holds '700,5', not a number; decimal commas"):
+        read_text_export(path, delimiter=";")

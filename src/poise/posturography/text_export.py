@@ -68,7 +68,7 @@ def _read_table(path: Path, delimiter: str) -> tuple[list[str], list[list[str]],
     if not path.is_file():
         raise DataError(f"force-plate export {str(path)!r} does not exist; check the path")
     try:
-        lines = path.read_text(encoding="utf-8").splitlines()
+        lines = path.read_text(encoding="utf-8-sig").splitlines()  # -sig: Excel's byte-order mark
     except UnicodeDecodeError:
         raise DataError(
             f"{path.name} is not a text file (not UTF-8); give a CSV/TSV export or a C3D file"
@@ -91,7 +91,7 @@ def _read_table(path: Path, delimiter: str) -> tuple[list[str], list[list[str]],
             raise DataError(
                 f"{path.name}: line {number} has {len(fields)} fields, the header has "
                 f"{len(header)}; check the delimiter ({delimiter!r}) or whether the file is "
-                "truncated"
+                "truncated" + _delimiter_hint(header, delimiter)
             )
         rows.append(fields)
         numbers.append(number)
@@ -113,9 +113,15 @@ def _parse_columns(
             try:
                 value = float(text)
             except ValueError:
+                decimal_comma = _is_decimal_comma(text)
                 raise DataError(
                     f"{path.name}: line {number}, column {header[index]!r} holds {text!r}, not a "
-                    "number; fix the value or the delimiter"
+                    "number; "
+                    + (
+                        "decimal commas are not read: export with decimal points"
+                        if decimal_comma
+                        else "fix the value or the delimiter"
+                    )
                 ) from None
             if not np.isfinite(value):
                 raise DataError(
@@ -124,6 +130,14 @@ def _parse_columns(
                 )
             table[row, column] = value
     return table
+
+
+def _is_decimal_comma(text: str) -> bool:
+    try:
+        float(text.replace(",", "."))
+    except ValueError:
+        return False
+    return "," in text
 
 
 def _delimiter_hint(header: list[str], delimiter: str) -> str:
