@@ -233,3 +233,20 @@ def test_analyze_figure_into_a_new_folder_creates_it(capsys, tmp_path: Path) -> 
     assert _status(["analyze", "ladder", "--figure", str(target)]) == 0
     assert capsys.readouterr().out.splitlines()[-1] == f"figure: {target}"
     assert target.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_parser_loads_neither_matplotlib_nor_scipy_signal() -> None:
+    """`poise --help` and option errors do not wait for the figures' and filters' imports."""
+    import subprocess
+    import sys
+
+    probe = (
+        "import sys\n"
+        "from poise.cli.main import build_parser\n"
+        "build_parser()\n"
+        "print(sorted(name for name in ('matplotlib', 'scipy.signal') if name in sys.modules))\n"
+    )
+    completed = subprocess.run(
+        [sys.executable, "-c", probe], capture_output=True, text=True, check=True
+    )
+    assert completed.stdout.strip() == "[]"

@@ -6,25 +6,21 @@ import argparse
 import json
 import math
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from poise.cli.options import output_directory, output_file, positive_number
-from poise.posturography.conditioning import detrend_cop, lowpass_recording, resample_recording
 from poise.posturography.cop import (
     DEFAULT_FORCE_THRESHOLD,
     CopTrajectory,
     compute_combined_cop,
     compute_cop,
 )
-from poise.posturography.figures import render_sway_figures
-from poise.posturography.files import read_force_plates, select_plate
-from poise.posturography.sway import SwayAnalysis, compute_sway_analysis
-from poise.posturography.sway_report import (
-    build_sway_report_html,
-    format_measure_value,
-    write_sway_report,
-)
-from poise.posturography.text_export import TextExportColumns
+
+if TYPE_CHECKING:
+    from poise.posturography.sway import SwayAnalysis
+
+# The filters (SciPy's signal module), the figures (Matplotlib) and the report are
+# imported where they are used, so that `poise --help` and option errors are quick.
 
 __all__ = ["register", "run"]
 
@@ -94,6 +90,10 @@ def register(subparsers: Any) -> None:
 
 
 def _trajectory(args: argparse.Namespace) -> tuple[CopTrajectory, list[tuple[str, str]]]:
+    from poise.posturography.conditioning import lowpass_recording, resample_recording
+    from poise.posturography.files import read_force_plates, select_plate
+    from poise.posturography.text_export import TextExportColumns
+
     options: dict[str, Any] = {}
     if args.file.suffix.lower() != ".c3d":
         columns = (
@@ -140,6 +140,8 @@ def _json_safe(value: float) -> float | None:
 
 
 def _print_table(analysis: SwayAnalysis) -> None:
+    from poise.posturography.sway_report import format_measure_value
+
     width = max(len(measure.name) for measure in analysis.measures)
     for measure in analysis.measures:
         value = format_measure_value(measure.value)
@@ -148,6 +150,11 @@ def _print_table(analysis: SwayAnalysis) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Compute and print the measures; write figures and report if asked. Return 0."""
+    from poise.posturography.conditioning import detrend_cop
+    from poise.posturography.figures import render_sway_figures
+    from poise.posturography.sway import compute_sway_analysis
+    from poise.posturography.sway_report import build_sway_report_html, write_sway_report
+
     full, details = _trajectory(args)
     trajectory = full.window(*args.window) if args.window else full
     if args.window:
