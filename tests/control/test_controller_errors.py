@@ -94,7 +94,7 @@ def test_time_and_quaternion_of_a_step_are_checked(humanoid):
         controller.step(humanoid.configuration, velocity, float("nan"))
     scaled = humanoid.configuration.copy()
     scaled[3:7] *= 2.0
-    with pytest.raises(ModelError, match=r"quaternion \(x, y, z, w\), must have norm 1, got 2"):
+    with pytest.raises(ModelError, match=r"configuration\[3:7\] \(joint .*\) has norm 2"):
         controller.step(scaled, velocity, 0.0)
     # Within the tolerance (drift of a long integration) the step goes through.
     drifted = humanoid.configuration.copy()

@@ -165,3 +165,20 @@ def test_bad_shapes_and_frames_raise(mannequin: poise.Mannequin) -> None:
         dynamics.nonlinear_effects(model, data, mannequin.neutral_configuration(), np.zeros(44))
     with pytest.raises(ModelError, match="unknown frame 'l_wing'"):
         dynamics.frame_jacobian(model, data, mannequin.neutral_configuration(), "l_wing")
+
+
+def test_a_configuration_that_is_not_a_pose_is_refused() -> None:
+    """NaN entries and non-unit quaternions are named instead of giving a NaN or wrong CoM."""
+    model = build_mannequin(1.75, 75.0).model
+    data = model.createData()
+    q = pin.neutral(model)
+    q[9] = np.nan
+    with pytest.raises(ShapeError, match="q must be finite, got nan at index 9"):
+        dynamics.com_position(model, data, q)
+    q = pin.neutral(model)
+    q[3:7] = [0.0, 0.0, 0.0, 2.0]
+    with pytest.raises(ModelError, match=r"q\[3:7\] \(joint .*\) has norm 2"):
+        dynamics.com_position(model, data, q)
+    q[3:7] = 0.0
+    with pytest.raises(ModelError, match=r"has norm 0; normalise it with pinocchio.normalize"):
+        dynamics.mass_matrix(model, data, q)

@@ -26,7 +26,6 @@ from typing import Any, Final
 import numpy as np
 import pinocchio as pin
 
-from poise.balance._configuration import as_configuration
 from poise.balance.cop import MINIMUM_NORMAL_FORCE, compute_cop, compute_total_wrench
 from poise.balance.energy import compute_energy_margin
 from poise.balance.force_distribution import solve_force_distribution
@@ -41,6 +40,7 @@ from poise.contact.kinematics import build_stance_kinematics
 from poise.contact.stance import Stance
 from poise.conventions import GRAVITY
 from poise.errors import ContactError, ModelError, ShapeError
+from poise.model.configuration import as_configuration
 
 __all__ = ["analyze"]
 

@@ -35,12 +35,12 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from poise.balance._configuration import as_configuration
 from poise.balance._result_arrays import freeze_array_fields
 from poise.balance.cop import compute_cop
 from poise.balance.zmp import compute_contact_wrench_from_motion
 from poise.errors import ModelError, ShapeError
 from poise.geometry.polygon import convex_hull, signed_distance
+from poise.model.configuration import as_configuration
 
 __all__ = ["FootRotationIndicator", "compute_fri"]
 

@@ -32,7 +32,6 @@ from typing import Any
 
 import numpy as np
 
-from poise.balance._configuration import as_configuration
 from poise.balance._robustness_inputs import as_direction, as_point
 from poise.balance.force_capability import ForceCapability, max_external_force
 from poise.balance.limiting_factor import CAPABILITY_TOLERANCE, LimitingFactor, is_same_magnitude
@@ -42,6 +41,7 @@ from poise.contact.stance import Stance
 from poise.errors import ModelError, SolverError
 from poise.geometry.lp import LinearProgram
 from poise.model import dynamics
+from poise.model.configuration import as_configuration
 
 __all__ = ["compute_force_capability", "resolve_frame"]
 

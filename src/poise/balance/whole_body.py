@@ -34,7 +34,6 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from poise.balance._configuration import as_configuration
 from poise.balance._result_arrays import freeze_array_fields
 from poise.balance.residual_radius import ResidualRadius, compute_residual_radius
 from poise.contact.frame import compute_wrench_rotation, compute_wrench_transport
@@ -43,6 +42,7 @@ from poise.contact.stance import Stance
 from poise.contact.wrench_cone import ContactWrenchCone
 from poise.errors import ModelError, ShapeError
 from poise.model import dynamics
+from poise.model.configuration import as_configuration
 
 __all__ = [
     "AdmissiblePerturbationSet",

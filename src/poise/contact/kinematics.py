@@ -44,6 +44,7 @@ from poise.contact.stance import Stance
 from poise.contact.wrench_cone import ContactWrenchCone
 from poise.errors import ContactError, ShapeError
 from poise.model import dynamics
+from poise.model.configuration import as_configuration
 
 __all__ = ["RANK_TOLERANCE", "StanceKinematics", "build_stance_kinematics"]
 
@@ -179,18 +180,15 @@ def build_stance_kinematics(
     """
     body = _pinocchio_model(model)
     work = body.createData() if data is None else data
-    configuration = np.array(q, dtype=float)
-    if configuration.shape != (body.nq,):
-        raise ShapeError(f"q must have shape ({body.nq},), got {configuration.shape}")
+    configuration = as_configuration(body, q, "q")
     velocity = np.zeros(body.nv) if v is None else np.array(v, dtype=float)
     if velocity.shape != (body.nv,):
         raise ShapeError(f"v must have shape ({body.nv},), got {velocity.shape}")
-    for name, value in (("q", configuration), ("v", velocity)):
-        if not np.isfinite(value).all():
-            index = int(np.flatnonzero(~np.isfinite(value))[0])
-            raise ShapeError(
-                f"{name} must be finite, got {value[index]} at index {index}; remove NaN or inf"
-            )
+    if not np.isfinite(velocity).all():
+        index = int(np.flatnonzero(~np.isfinite(velocity))[0])
+        raise ShapeError(
+            f"v must be finite, got {velocity[index]} at index {index}; remove NaN or inf"
+        )
     placed, jacobians, drifts, spans = [], [], [], []
     for index, contact in enumerate(stance.contacts):
         if contact.body_frame is None:

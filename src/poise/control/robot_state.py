@@ -21,26 +21,22 @@ Conventions (checked in ``tests/control/test_robot_state.py``):
 
 from __future__ import annotations
 
-import math
 from typing import Final
 
 import numpy as np
 import pinocchio as pin
 
 from poise.errors import ModelError, ShapeError
+from poise.model.configuration import check_unit_quaternions
 
 __all__ = [
     "FREE_FLYER_VELOCITY_SIZE",
-    "QUATERNION_NORM_TOLERANCE",
     "RobotState",
     "check_free_flyer_model",
 ]
 
 FREE_FLYER_VELOCITY_SIZE: Final[int] = 6
 """Number of unactuated velocity coordinates of the floating root."""
-
-QUATERNION_NORM_TOLERANCE: Final[float] = 1e-6
-"""Largest accepted | ‖quaternion‖ − 1 | of the free flyer in a configuration [-]."""
 
 _LOCAL_WORLD_ALIGNED = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
@@ -96,12 +92,7 @@ class RobotState:
             raise ShapeError(f"velocity must have shape ({model.nv},), got {v.shape}")
         if not (np.isfinite(q).all() and np.isfinite(v).all()):
             raise ModelError("configuration and velocity must be finite, got NaN or inf")
-        quaternion_norm = math.sqrt(float(q[3:7] @ q[3:7]))
-        if abs(quaternion_norm - 1.0) > QUATERNION_NORM_TOLERANCE:
-            raise ModelError(
-                f"configuration[3:7], the free flyer's quaternion (x, y, z, w), must have norm "
-                f"1, got {quaternion_norm:.6g}; normalise it (pinocchio.normalize(model, q))"
-            )
+        check_unit_quaternions(model, q)
         self.model = model
         self.data = data
         self.configuration = q.copy()

@@ -55,6 +55,7 @@ import numpy as np
 import pinocchio as pin
 
 from poise.errors import ModelError, ShapeError
+from poise.model.configuration import as_configuration
 
 __all__ = [
     "LOCAL",
@@ -90,7 +91,7 @@ def _vector(model: pin.Model, value: np.ndarray, size: int, name: str) -> np.nda
 
 
 def _q(model: pin.Model, q: np.ndarray) -> np.ndarray:
-    return _vector(model, q, model.nq, "q")
+    return as_configuration(model, q, "q")
 
 
 def _v(model: pin.Model, v: np.ndarray, name: str = "v") -> np.ndarray:
