@@ -178,7 +178,9 @@ class SimulationPlan:
         if chosen == "mujoco":
             from poise.simulate.engines.mujoco import MujocoEngine
 
-            return MujocoEngine(mannequin, self.planes, self.contact_points)
+            return MujocoEngine(
+                mannequin, self.planes, self.contact_points, timestep=self.time_step
+            )
         return "ideal"
 
     def external_wrenches(self) -> ExternalWrenches | None:
