@@ -259,6 +259,7 @@ def test_hip_flexion_moves_the_thigh_forward(mannequin: poise.Mannequin) -> None
         ({"stature": float("nan"), "mass": 70.0}, "stature"),
         ({"stature": 1.7, "mass": 0.0}, "mass"),
         ({"stature": 1.7, "mass": -3.0}, "mass"),
+        ({"stature": 1.7, "mass": 7500.0}, r"mass must be in \(0, 650\] kg, got 7500.0; give"),
         ({"stature": 1.7, "mass": 70.0, "sex": "unknown"}, "sex"),
         ({"stature": "tall", "mass": 70.0}, "stature"),
     ],

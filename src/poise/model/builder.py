@@ -22,9 +22,10 @@ from poise.model.mannequin import Joint, Mannequin, Segment
 from poise.model.shapes import CollisionShape
 from poise.model.sites import build_contact_sites
 
-__all__ = ["MAX_STATURE", "ROOT_JOINT", "SEGMENT_PARENTS", "build_mannequin"]
+__all__ = ["MAX_MASS", "MAX_STATURE", "ROOT_JOINT", "SEGMENT_PARENTS", "build_mannequin"]
 
 MAX_STATURE: Final[float] = 2.5  # [m]
+MAX_MASS: Final[float] = 650.0  # [kg], above the heaviest person recorded
 """Largest stature accepted by :func:`build_mannequin`."""
 ROOT_JOINT: Final[str] = "humanoid_root"
 MAX_JOINT_VELOCITY: Final[float] = 20.0  # [rad/s], a generous bound for every joint
@@ -70,8 +71,10 @@ def _validate(stature: float, mass: float, sex: str) -> tuple[float, float, str]
         mass_value = float(mass)
     except (TypeError, ValueError):
         raise ModelError(f"mass must be a number in kilograms, got {mass!r}") from None
-    if not math.isfinite(mass_value) or mass_value <= 0.0:
-        raise ModelError(f"mass must be a positive number of kilograms, got {mass!r}")
+    if not math.isfinite(mass_value) or not 0.0 < mass_value <= MAX_MASS:
+        raise ModelError(
+            f"mass must be in (0, {MAX_MASS:g}] kg, got {mass!r}; give the body mass in kilograms"
+        )
     if not isinstance(sex, str) or sex.lower() not in SEXES:
         raise ModelError(f"sex must be one of {SEXES}, got {sex!r}")
     return stature_value, mass_value, sex.lower()
