@@ -5,10 +5,19 @@ from __future__ import annotations
 import json
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
+import numpy as np
 import pytest
+from matplotlib.colors import to_hex
+from matplotlib.figure import Figure
 
 from poise.cli.main import main
+from poise.report.analysis_figures import build_static_figures
+from poise.scenario.analysis import analyze_scenario
+from poise.scenario.build import build_scenario
+from poise.scenario.load import load_scenario
+from poise.scenario.simulation import resolve_scenario
 
 FILES = resources.files("poise.scenario").joinpath("files")
 
@@ -74,3 +83,68 @@ def test_a_bad_scenario_exits_2_naming_the_field(
     )
     assert main(["analyze", str(path)]) == 2
     assert "contacts[0].mu must be a number >= 0, got -0.2" in capsys.readouterr().err
+
+
+def _drawn(figure: Figure) -> list[tuple[str, str | None, str, str]]:
+    """Return (kind, gid, label, colour) of every line and patch on ``figure``'s axes."""
+    drawn = []
+    for axes in figure.axes:
+        for line in axes.get_lines():
+            drawn.append(("line", line.get_gid(), line.get_label(), to_hex(line.get_color())))
+        for patch in axes.patches:
+            colour = to_hex(patch.get_facecolor())
+            drawn.append(("patch", patch.get_gid(), patch.get_label(), colour))
+    return drawn
+
+
+def _saved_figures(monkeypatch: pytest.MonkeyPatch) -> list[Figure]:
+    """Record every figure saved from now on (and still save it)."""
+    saved: list[Figure] = []
+    original = Figure.savefig
+
+    def record(self: Figure, *args: Any, **kwargs: Any) -> None:
+        saved.append(self)
+        original(self, *args, **kwargs)
+
+    monkeypatch.setattr(Figure, "savefig", record)
+    return saved
+
+
+def test_the_figure_is_the_support_region_figure_of_the_report(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    """--figure draws the report's support region figure: same artists, labels and colours."""
+    saved = _saved_figures(monkeypatch)
+    path = tmp_path / "lean.png"
+    assert main(["analyze", "lean_on_wall", "--figure", str(path)]) == 0
+    assert len(saved) == 1
+    built = build_scenario(load_scenario(resolve_scenario("lean_on_wall")))
+    report = analyze_scenario(built)
+    expected = build_static_figures(
+        built.placed_stance, built.mass, built.com, report, built.friction_options
+    )["support_region"]
+    assert _drawn(saved[0]) == _drawn(expected)
+    labels = [label for _, _, label, _ in _drawn(saved[0])]
+    assert "XCoM" in labels and "XCOM" not in labels
+    assert any(label.startswith("CoM margin = ") for label in labels)
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_figure_does_not_draw_the_wall_contact_as_a_ground_point(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    """The hand on the wall of lean_on_wall (x 0.55, y 0.2, z 1.3) is no point of the x-y plot."""
+    saved = _saved_figures(monkeypatch)
+    assert main(["analyze", "lean_on_wall", "--figure", str(tmp_path / "lean.png")]) == 0
+    points = np.vstack([line.get_xydata() for line in saved[0].axes[0].get_lines()])
+    assert not np.any(np.all(np.isclose(points, [0.55, 0.2]), axis=1))
+
+
+def test_an_svg_figure_carries_the_ids_of_the_report_figure(tmp_path: Path) -> None:
+    """--figure F.svg writes an SVG whose elements have the report figure's ids."""
+    path = tmp_path / "lean.svg"
+    assert main(["analyze", "lean_on_wall", "--figure", str(path)]) == 0
+    text = path.read_text(encoding="utf-8")
+    assert text.startswith("<?xml")
+    for gid in ("static_com_region", "com", "xcom", "com_margin", "xcom_margin"):
+        assert f'id="{gid}"' in text

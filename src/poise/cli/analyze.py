@@ -37,7 +37,7 @@ def register(subparsers: Any) -> None:
         "--figure",
         type=output_file(FIGURE_SUFFIXES),
         metavar="F.png",
-        help="draw the regions and points to a PNG file",
+        help="draw the support region figure of the report to F.png or F.svg (by the suffix)",
     )
     parser.add_argument(
         "--report",
@@ -87,37 +87,18 @@ def _print_summary(report: BalanceReport, source: Path) -> None:
 
 
 def _write_figure(report: BalanceReport, built: BuiltScenario, path: Path) -> None:
-    import matplotlib
+    """Write the report's support region figure to ``path``, in the format of its suffix.
 
-    matplotlib.use("Agg")
-    from matplotlib import pyplot
+    The same figure as the ``support_region`` of ``--report`` (colours, labels,
+    margins); contacts off the ground, such as a hand on a wall, are not drawn as
+    points of the ground plane.
+    """
+    from poise.report.analysis_figures import build_support_region_figure
+    from poise.report.canvas import DOTS_PER_INCH
 
-    figure, axes = pyplot.subplots(figsize=(6.0, 6.0))
-    region = report.static_com_region
-    if region:
-        closed = [*region, region[0]]
-        axes.fill(
-            [p[0] for p in closed], [p[1] for p in closed], alpha=0.25, label="static CoM region"
-        )
-    if report.support_polygon:
-        closed = [*report.support_polygon, report.support_polygon[0]]
-        axes.plot([p[0] for p in closed], [p[1] for p in closed], "k-", label="support polygon")
-    points = built.placed_stance.compute_contact_points()
-    axes.plot(points[:, 0], points[:, 1], "k.", label="contact points")
-    com = report.inputs["com"]
-    axes.plot([com[0]], [com[1]], "o", label="CoM projection")
-    for name, marker in (("cop", "x"), ("zmp", "+"), ("xcom", "^"), ("fri", "s")):
-        value = getattr(report, name)
-        if value is not None:
-            axes.plot([value[0]], [value[1]], marker, label=name.upper())
-    axes.set_xlabel("x [m]")
-    axes.set_ylabel("y [m]")
-    axes.set_aspect("equal", adjustable="datalim")
-    axes.legend(loc="best", fontsize="small")
-    axes.set_title("statically balanced" if report.statically_balanced else "not balanced")
+    figure = build_support_region_figure(report, built.com)
     path.parent.mkdir(parents=True, exist_ok=True)  # as --report and --urdf do
-    figure.savefig(path, dpi=120)
-    pyplot.close(figure)
+    figure.savefig(path, format=path.suffix.lower().lstrip("."), dpi=DOTS_PER_INCH)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -1,7 +1,7 @@
 r"""The figures of a static balance analysis, from a stance, a body and its report.
 
 * ``support_region`` — :func:`~poise.report.figure_support.plot_support_region`
-  with the report's regions and points;
+  with the report's regions and points (:func:`build_support_region_figure`);
 * ``wrench_section`` — the section of the contact wrench cone at the CoM
   :math:`c` by the plane :math:`(f_x, \tau_y)` through the equilibrium contact
   wrench :math:`w_0 = (m g\, e_z, 0)` (at the CoM the weight has no moment), with
@@ -36,6 +36,7 @@ __all__ = [
     "RESIDUAL_LENGTH_SCALE",
     "TRUNCATION_FACTOR",
     "build_static_figures",
+    "build_support_region_figure",
     "compute_equilibrium_wrench",
 ]
 
@@ -49,6 +50,28 @@ RESIDUAL_LENGTH_SCALE: Final[float] = 1.0  # [m] L of the residual ball's wrench
 def compute_equilibrium_wrench(mass: float) -> np.ndarray:
     r"""Return :math:`w_0 = (0, 0, m g, 0, 0, 0)` [N, N·m] at the CoM, world axes (rest)."""
     return np.array([0.0, 0.0, mass * STANDARD_GRAVITY, 0.0, 0.0, 0.0])
+
+
+def build_support_region_figure(report: BalanceReport, com: Any) -> Figure:
+    """Return the support region figure of ``report`` for a body with CoM ``com`` [m, world].
+
+    :func:`~poise.report.figure_support.plot_support_region` with the report's
+    support polygon, static CoM region, CoP, ZMP and XCoM (their x, y) and its
+    verdict as title: the ``support_region`` figure of :func:`build_static_figures`.
+    """
+    points = {
+        name: None if getattr(report, name) is None else getattr(report, name)[:2]
+        for name in ("cop", "zmp", "xcom")
+    }
+    return plot_support_region(
+        report.support_polygon,
+        np.asarray(com, dtype=float)[:2],
+        static_com_region=report.static_com_region,
+        cop=points["cop"],
+        zmp=points["zmp"],
+        xcom=points["xcom"],
+        title="statically balanced" if report.statically_balanced else "not balanced",
+    )
 
 
 def build_static_figures(
@@ -68,20 +91,7 @@ def build_static_figures(
     centre = np.asarray(com, dtype=float)
     edges = friction_options.get("edges")
     approximation = str(friction_options.get("approximation", "inner"))
-    figures: dict[str, Figure] = {}
-    points = {
-        name: None if getattr(report, name) is None else getattr(report, name)[:2]
-        for name in ("cop", "zmp", "xcom")
-    }
-    figures["support_region"] = plot_support_region(
-        report.support_polygon,
-        centre[:2],
-        static_com_region=report.static_com_region,
-        cop=points["cop"],
-        zmp=points["zmp"],
-        xcom=points["xcom"],
-        title="statically balanced" if report.statically_balanced else "not balanced",
-    )
+    figures: dict[str, Figure] = {"support_region": build_support_region_figure(report, centre)}
     cone = stance.contact_wrench_cone(centre, edges=edges, approximation=approximation)
     equilibrium = compute_equilibrium_wrench(mass)
     weight = float(equilibrium[2])
