@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from poise.balance.analyze import analyze
-from poise.balance.report import BalanceReport
+from poise.balance.report import BalanceReport, to_json_ready
 from poise.contact import Contact, Stance
 from poise.errors import ShapeError
 
@@ -55,3 +55,17 @@ def test_non_finite_values_are_rejected() -> None:
     """A NaN margin cannot enter a report (JSON has no NaN)."""
     with pytest.raises(ShapeError, match="finite"):
         BalanceReport(True, float("nan"), ((0.0, 0.0),), "reason")
+
+
+def test_a_margin_that_rounds_to_zero_has_no_sign() -> None:
+    """A CoM on the support's edge, to rounding, reads 0.0000 m, never -0.0000 m; JSON has 0.0."""
+    stance = Stance(
+        [Contact.point([x, y, 0.0], [0, 0, 1], 0.5) for x in (-0.2, 0.2) for y in (-0.1, 0.1)]
+    )
+    for offset in (-1e-13, 0.0, 1e-13):
+        report = analyze(stance, 70.0, [0.2 + offset, 0.0, 1.0])
+        assert report.com_margin == pytest.approx(-offset, abs=1e-12)
+        assert "-0.0000" not in report.reason
+        assert "is 0.0000 m inside" in report.reason
+    for zero in (-0.0, np.float64(-0.0)):
+        assert json.dumps(to_json_ready({"com_margin": zero})) == '{"com_margin": 0.0}'

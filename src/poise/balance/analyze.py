@@ -266,27 +266,32 @@ def _single_support_fri(
     return {"fri": fri.point, "fri_margin": fri.margin}
 
 
+def _metres(distance: float) -> str:
+    """Return ``distance`` [m] to 0.1 mm, a distance that rounds to zero without a sign."""
+    return f"{round(distance, 4) + 0.0:.4f}"
+
+
 def _explain(balanced: bool, margin: float | None, status: str, bounded: bool) -> str:
     if margin is None:
         return "no CoM position is statically balanced in this stance (empty static CoM region)"
     if balanced:
         return (
-            f"the CoM projection is {margin:.4f} m inside the static CoM region: contact forces "
-            "inside the friction cones hold the weight"
+            f"the CoM projection is {_metres(margin)} m inside the static CoM region: contact "
+            "forces inside the friction cones hold the weight"
         )
     if margin >= 0.0 and bounded:
         # The region ignores the normal-force bounds; is_statically_balanced honours them.
         return (
-            f"the CoM projection is {margin:.4f} m inside the static CoM region, but no contact "
-            "forces within the contacts' normal-force bounds hold the weight"
+            f"the CoM projection is {_metres(margin)} m inside the static CoM region, but no "
+            "contact forces within the contacts' normal-force bounds hold the weight"
         )
     if margin >= 0.0:
         return (
-            f"the CoM projection is {margin:.4f} m inside the static CoM region, on its boundary "
-            "to the solver's tolerance: no contact forces inside the friction cones were found "
-            "to hold the weight"
+            f"the CoM projection is {_metres(margin)} m inside the static CoM region, on its "
+            "boundary to the solver's tolerance: no contact forces inside the friction cones "
+            "were found to hold the weight"
         )
     return (
-        f"the CoM projection is {-margin:.4f} m outside the static CoM region: no contact "
+        f"the CoM projection is {_metres(-margin)} m outside the static CoM region: no contact "
         "forces inside the friction cones hold the weight, the body tips over"
     )

@@ -58,7 +58,7 @@ def to_json_ready(value: Any) -> Any:
         number = float(value)
         if not math.isfinite(number):
             raise ShapeError(f"report values must be finite numbers, got {number}")
-        return number
+        return number + 0.0  # -0.0 becomes 0.0: a zero margin has no sign
     if value is None or isinstance(value, str):
         return value
     raise ShapeError(
