@@ -45,6 +45,22 @@ def test_lowpass_rejects_a_cutoff_above_nyquist() -> None:
         lowpass_filter(np.zeros(100), 100.0, 60.0)
 
 
+def test_rate_errors_print_rates_without_rounding_noise() -> None:
+    """A rate measured from time steps (100.00000000000001 Hz) is printed 100 Hz, its Nyquist 50."""
+    measured = 1.0 / 0.01 + 1e-14  # [Hz] what 1 / mean(diff(time)) gives for 0.01 s steps
+    assert str(measured) == "100.00000000000001"
+    with pytest.raises(DataError) as cutoff_error:
+        lowpass_filter(np.zeros(100), measured, 1000.0)
+    assert str(cutoff_error.value) == (
+        "cutoff must be in (0, 50) Hz (the Nyquist frequency), got 1000 Hz"
+    )
+    with pytest.raises(DataError) as ratio_error:
+        resample_signal(np.zeros(100), measured, 33.33333)
+    assert str(ratio_error.value).startswith(
+        "new_rate / sampling_rate = 33.3333 Hz / 100 Hz = 0.333333 is not a fraction"
+    )
+
+
 def test_resampling_keeps_a_slow_sine() -> None:
     """A 1 Hz sine resampled from 1000 Hz to 100 Hz is the same sine at the new times."""
     sine = np.sin(2 * np.pi * TIME)

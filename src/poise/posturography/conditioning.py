@@ -24,6 +24,7 @@ from poise.posturography.recording import ForcePlateRecording
 
 __all__ = [
     "DEFAULT_FILTER_ORDER",
+    "RATE_DIGITS",
     "RATE_RATIO_DENOMINATOR_LIMIT",
     "RATE_RATIO_TOLERANCE",
     "detrend_cop",
@@ -36,6 +37,7 @@ __all__ = [
 DEFAULT_FILTER_ORDER: Final[int] = 4  # [-], effective order after the forward-backward pass
 RATE_RATIO_DENOMINATOR_LIMIT: Final[int] = 1000  # [-], largest denominator of rate_out/rate_in
 RATE_RATIO_TOLERANCE: Final[float] = 1e-9  # [-], relative error allowed on that fraction
+RATE_DIGITS: Final[int] = 6  # [-] significant digits of a rate or cut-off in a message
 
 
 def lowpass_filter(
@@ -58,7 +60,8 @@ def lowpass_filter(
     nyquist = 0.5 * float(sampling_rate)
     if not 0.0 < cutoff < nyquist:
         raise DataError(
-            f"cutoff must be in (0, {nyquist}) Hz (the Nyquist frequency), got {cutoff} Hz"
+            f"cutoff must be in (0, {nyquist:.{RATE_DIGITS}g}) Hz (the Nyquist frequency), "
+            f"got {cutoff:.{RATE_DIGITS}g} Hz"
         )
     if not isinstance(order, (int, np.integer)) or order < 2 or order % 2:
         raise DataError(f"order must be an even integer >= 2 (forward-backward), got {order}")
@@ -97,7 +100,8 @@ def resample_signal(values: np.ndarray, sampling_rate: float, new_rate: float) -
         and new_rate > 0.0
     ):
         raise DataError(
-            f"sampling rates must be finite and positive, got {sampling_rate} Hz -> {new_rate} Hz"
+            f"sampling rates must be finite and positive, got {sampling_rate:.{RATE_DIGITS}g} Hz "
+            f"-> {new_rate:.{RATE_DIGITS}g} Hz"
         )
     ratio = Fraction(new_rate / sampling_rate).limit_denominator(RATE_RATIO_DENOMINATOR_LIMIT)
     if (
@@ -105,7 +109,9 @@ def resample_signal(values: np.ndarray, sampling_rate: float, new_rate: float) -
         > RATE_RATIO_TOLERANCE * new_rate / sampling_rate
     ):
         raise DataError(
-            f"new_rate / sampling_rate = {new_rate / sampling_rate} is not a simple fraction; "
+            f"new_rate / sampling_rate = {new_rate:.{RATE_DIGITS}g} Hz / "
+            f"{sampling_rate:.{RATE_DIGITS}g} Hz = {new_rate / sampling_rate:.{RATE_DIGITS}g} "
+            f"is not a fraction with a denominator up to {RATE_RATIO_DENOMINATOR_LIMIT}; "
             "choose a rate such as 100 Hz from 1000 Hz"
         )
     data = np.asarray(values, dtype=float)
