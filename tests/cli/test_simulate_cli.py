@@ -2,10 +2,20 @@
 
 from __future__ import annotations
 
+import html
 import json
+import re
+from pathlib import Path
 
+import pytest
+
+import poise.report.motion_report
+import poise.scenario.analysis
 from poise.cli.main import main
-from poise.scenario.simulation import SIMULATION_SCENARIOS
+from poise.scenario.analysis import analyze_scenario
+from poise.scenario.build import build_scenario
+from poise.scenario.load import load_scenario
+from poise.scenario.simulation import SIMULATION_SCENARIOS, resolve_scenario
 
 SUMMARY_KEYS = {
     "engine",
@@ -100,3 +110,47 @@ def test_the_text_summary_of_overhead_assembly_gives_the_predicted_limit(capsys)
     out = capsys.readouterr().out
     assert out.startswith("# overhead_assembly: 0.05 s on the ideal engine")
     assert "pressing limit predicted 419.0 N (l_shoulder_flexion: torque limit" in out
+
+
+def _margin_rows(page: str) -> dict[str, list[str]]:
+    """Return {row heading: cells} of the margins table of a report page."""
+    table = page[page.index('<table id="margins">') :]
+    table = table[table.index("<tbody>") : table.index("</tbody>")]
+    rows = re.findall(r"<tr><th>([^<]*)</th>(.*?)</tr>", table)
+    return {heading: re.findall(r"<td>([^<]*)</td>", cells) for heading, cells in rows}
+
+
+def test_the_simulate_report_echoes_the_scenario_and_analyses_the_initial_stance(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """--report has the Scenario section and the initial static analysis, as the demo's."""
+    target = tmp_path / "reach.html"
+    assert main(["simulate", "reaching", "--duration", "0.3", "--report", str(target)]) == 0
+    capsys.readouterr()
+    page = target.read_text(encoding="utf-8")
+    source = resolve_scenario("reaching")
+    assert '<h2 id="scenario">Scenario</h2>' in page
+    for line in source.read_text(encoding="utf-8").splitlines():
+        assert html.escape(line) in page
+    initial = analyze_scenario(build_scenario(load_scenario(source)))
+    assert initial.com_margin is not None
+    rows = _margin_rows(page)
+    assert list(rows) == ["initial stance (static)", "t = 0.00 s", "motion (least margins)"]
+    assert rows["initial stance (static)"][:2] == ["yes", f"{1000.0 * initial.com_margin:.1f}"]
+    assert rows["initial stance (static)"][-1] == initial.reason
+    for name in ("support region", "wrench section", "force and moment sets"):
+        assert f'alt="initial {name}"' in page
+
+
+def test_simulate_without_a_report_runs_no_static_analysis(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The report's static analyses are computed for --report only, not for the summary."""
+
+    def refuse(*args: object, **kwargs: object) -> None:
+        raise AssertionError("a static analysis ran without --report")
+
+    monkeypatch.setattr(poise.scenario.analysis, "analyze_scenario", refuse)
+    monkeypatch.setattr(poise.report.motion_report, "analyze_motion_frames", refuse)
+    assert main(["simulate", "quiet_standing", "--duration", "0.05", "--json"]) == 0
+    assert set(json.loads(capsys.readouterr().out)) == SUMMARY_KEYS

@@ -5,19 +5,21 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, Final
 
 import numpy as np
 
 from poise.cli.options import output_directory, output_file, positive_number
-from poise.scenario.simulation import SIMULATION_SCENARIOS
+from poise.scenario.simulation import SIMULATION_SCENARIOS, ScenarioRun
 
 __all__ = ["ENGINES", "MOTIONS", "register", "run"]
 
 MOTIONS: Final[tuple[str, ...]] = SIMULATION_SCENARIOS
 ENGINES: Final[tuple[str, ...]] = ("ideal", "pinocchio", "mujoco")
 PROGRESS_WIDTH: Final[int] = 30  # [characters]
+_LAST_SAMPLE_SLACK: Final[float] = 1e-9  # [s] an analysis time equal to the duration is kept
 
 
 def register(subparsers: Any) -> None:
@@ -88,26 +90,7 @@ def run(args: argparse.Namespace) -> int:
         result.record.save(folder / f"{name}.csv")
     report_path: Path | None = None
     if getattr(args, "report", None) is not None:
-        from poise.report.motion_report import write_motion_report
-
-        built = scenario.plan.built
-        mannequin: Any = built.mannequin
-        friction = {
-            str(entry.site): float(entry.mu)
-            for entry in built.scenario.contacts
-            if entry.site is not None and entry.mu is not None
-        }
-        written = write_motion_report(
-            args.report,
-            mannequin,
-            result,
-            friction,
-            title=f"poise simulate {name} ({result.engine} engine)",
-            summary=f"{result.duration:.2f} s of {name} simulated at "
-            f"{1.0 / scenario.plan.time_step:.0f} Hz on the {result.engine} engine, "
-            f"{len(result.events)} event(s).",
-        )
-        report_path = written["report"]
+        report_path = _write_report(Path(args.report), scenario)
     summary = scenario.summary
     if args.json:
         print(json.dumps(summary, indent=2))
@@ -130,6 +113,57 @@ def run(args: argparse.Namespace) -> int:
     if report_path is not None:
         print(f"# report: {report_path}")
     return 0
+
+
+def _write_report(path: Path, scenario: ScenarioRun) -> Path:
+    """Write the motion report of ``scenario`` to ``path``, with what ``poise demo`` shows.
+
+    Beside the motion: the scenario file echoed, the static analysis of the initial
+    stance (a row of the margins table and its figures) and the static analyses along
+    the motion every :data:`poise.report.demo.ANALYSIS_PERIOD`. Computed here, only
+    when a report is asked for.
+    """
+    from poise.report.analysis_figures import build_static_figures
+    from poise.report.demo import ANALYSIS_PERIOD
+    from poise.report.motion_report import analyze_motion_frames, write_motion_report
+    from poise.scenario.analysis import analyze_scenario
+
+    result = scenario.result
+    plan = scenario.plan
+    built = plan.built
+    mannequin: Any = built.mannequin
+    friction = {
+        str(entry.site): float(entry.mu)
+        for entry in built.scenario.contacts
+        if entry.site is not None and entry.mu is not None
+    }
+    initial = analyze_scenario(built)
+    initial_figures = build_static_figures(
+        built.placed_stance, built.mass, built.com, initial, built.friction_options
+    )
+    times = np.arange(0.0, result.duration + _LAST_SAMPLE_SLACK, ANALYSIS_PERIOD).tolist()
+    along = analyze_motion_frames(mannequin, result.record, friction, times, built.friction_options)
+    source = built.scenario.source
+    echoed: str | Mapping[str, Any] = initial.inputs
+    if source is not None and source.is_file():
+        echoed = source.read_text(encoding="utf-8") + (
+            f"\n# simulated by `poise simulate`: {result.duration:.2f} s at "
+            f"{1.0 / plan.time_step:.0f} Hz on the {result.engine} engine\n"
+        )
+    written = write_motion_report(
+        path,
+        mannequin,
+        result,
+        friction,
+        analyses={"initial stance (static)": initial.to_dict(), **along},
+        scenario=echoed,
+        extra_figures={f"initial_{name}": figure for name, figure in initial_figures.items()},
+        title=f"poise simulate {plan.name} ({result.engine} engine)",
+        summary=f"{result.duration:.2f} s of {plan.name} simulated at "
+        f"{1.0 / plan.time_step:.0f} Hz on the {result.engine} engine, "
+        f"{len(result.events)} event(s). Initial stance: {initial.reason}.",
+    )
+    return written["report"]
 
 
 def _print_assessment(summary: dict[str, Any]) -> None:
