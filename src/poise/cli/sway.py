@@ -89,9 +89,10 @@ def register(subparsers: Any) -> None:
     parser.set_defaults(func=run)
 
 
-def _trajectory(args: argparse.Namespace) -> tuple[CopTrajectory, list[tuple[str, str]]]:
+def _trajectory(args: argparse.Namespace) -> tuple[CopTrajectory, list[tuple[str, str]], str]:
     from poise.posturography.conditioning import lowpass_recording, resample_recording
     from poise.posturography.files import read_force_plates, select_plate
+    from poise.posturography.sway_report import describe_plates
     from poise.posturography.text_export import TextExportColumns
 
     options: dict[str, Any] = {}
@@ -110,6 +111,7 @@ def _trajectory(args: argparse.Namespace) -> tuple[CopTrajectory, list[tuple[str
             "plate_z_axis": args.plate_z_axis,
         }
     recordings = list(read_force_plates(args.file, **options))
+    plates = describe_plates(len(recordings), args.plate)
     if args.plate is not None:
         recordings = [select_plate(recordings, args.plate)]
     if args.lowpass is not None:
@@ -132,7 +134,7 @@ def _trajectory(args: argparse.Namespace) -> tuple[CopTrajectory, list[tuple[str
         ("normal-load threshold", f"{args.threshold:g} N"),
         ("AP axis", f"lab {args.ap_axis}"),
     ]
-    return trajectory, details
+    return trajectory, details, plates
 
 
 def _json_safe(value: float) -> float | None:
@@ -153,9 +155,10 @@ def run(args: argparse.Namespace) -> int:
     from poise.posturography.conditioning import detrend_cop
     from poise.posturography.figures import render_sway_figures
     from poise.posturography.sway import compute_sway_analysis
-    from poise.posturography.sway_report import build_sway_report_html, write_sway_report
+    from poise.posturography.sway_report import build_sway_report_sections, write_sway_report
+    from poise.report.html import render_page
 
-    full, details = _trajectory(args)
+    full, details, plates = _trajectory(args)
     trajectory = full.window(*args.window) if args.window else full
     if args.window:
         details.append(("window", f"[{args.window[0]:g}, {args.window[1]:g}] s"))
@@ -186,8 +189,13 @@ def run(args: argparse.Namespace) -> int:
     if args.figures is not None or args.report is not None:
         images = render_sway_figures(analysis, args.figures)
         if args.report is not None:
-            page = build_sway_report_html(
-                analysis, images, title=args.file.name, details=details, gaps=full.gaps
+            # The page names the plates by number; the JSON keeps the recordings' names.
+            page_details = [
+                (label, plates if label == "plates" else text) for label, text in details
+            ]
+            sections = build_sway_report_sections(
+                analysis, images, title=args.file.name, details=page_details, gaps=full.gaps
             )
+            page = render_page(f"{args.file.name} — sway analysis", sections)
             write_sway_report(args.report, page)
     return 0

@@ -28,7 +28,14 @@ from poise.report.canvas import DOTS_PER_INCH
 from poise.report.tables import render_events_table, render_margins_table, render_versions_table
 from poise.report.versions import compute_versions
 
-__all__ = ["SCENE_DECIMALS", "WIDE_FIGURE", "read_viewer_script", "render_report", "write_report"]
+__all__ = [
+    "SCENE_DECIMALS",
+    "WIDE_FIGURE",
+    "read_viewer_script",
+    "render_page",
+    "render_report",
+    "write_report",
+]
 
 SCENE_DECIMALS: Final[int] = 6  # [decimal places] of the scene's numbers (1 µm in metres)
 WIDE_FIGURE: Final[int] = 1000  # [pixel] a figure wider than this spans the figures' row
@@ -177,10 +184,23 @@ def render_report(
         parts.append(
             f'<section><h2 id="scenario">Scenario</h2><pre>{html.escape(text)}</pre></section>'
         )
-    parts.append(
+    return render_page(title, parts)
+
+
+def render_page(title: str, sections: Sequence[str]) -> str:
+    """Return a whole page: the reports' style sheet, ``sections`` in order, then the versions.
+
+    Every report of poise is assembled here, so that all look alike and all state
+    the versions of poise and of its dependencies. ``sections`` are HTML fragments
+    (empty ones are skipped); they may use the style sheet's classes: ``summary``
+    (a paragraph under the title), ``figures`` (a grid of ``<figure>``) and
+    ``wide`` (a figure spanning the grid's row).
+    """
+    parts = [
+        *sections,
         f'<section><h2 id="versions">Versions</h2>{render_versions_table(compute_versions())}'
-        "</section>"
-    )
+        "</section>",
+    ]
     body = "\n".join(part for part in parts if part)
     return (
         '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
