@@ -14,7 +14,11 @@ the thresholds below (named, with their units):
 ``fall``
     the CoM drops below :data:`FALL_HEIGHT_RATIO` of its initial height;
 ``qp_relaxed``
-    the controller had to relax hard constraints (the detail names them).
+    the controller had to relax hard constraints (the detail names them);
+``qp_failure``
+    the controller found no command at all, even relaxed, after the body had left
+    balance (the detail says how it had left and the solver's message); the run
+    ends there (see :func:`poise.simulate.simulator.simulate`).
 """
 
 from __future__ import annotations
@@ -41,7 +45,7 @@ LIFT_OFF_FORCE: Final[float] = 1.0  # [N]
 SLIP_TOLERANCE: Final[float] = 1e-3  # [m]
 FALL_HEIGHT_RATIO: Final[float] = 0.5  # [-] of the initial CoM height
 
-EventKind = Literal["lift_off", "slip", "margin_crossing", "fall", "qp_relaxed"]
+EventKind = Literal["lift_off", "slip", "margin_crossing", "fall", "qp_relaxed", "qp_failure"]
 
 
 @dataclass(frozen=True)
@@ -81,6 +85,17 @@ class EventDetector:
         self._margin_sign: float | None = None
         self.fallen = False
         self.max_slip = 0.0  # [m]
+
+    @property
+    def is_unsupported(self) -> bool:
+        """Whether contacts were seen and none bears load any more (the body is airborne)."""
+        return bool(self._loaded) and not any(self._loaded.values())
+
+    def add(self, event: Event) -> None:
+        """List an event found outside :meth:`update` (a controller failure, a fall)."""
+        if event.kind == "fall":
+            self.fallen = True
+        self.events.append(event)
 
     def update(
         self,

@@ -14,8 +14,9 @@ contacts.
    :data:`~poise.simulate.events.SLIP_TOLERANCE` (1 mm) of where it started —
    a foot that slips, lifts or tips moves its sole frame;
 2. the CoM is back inside the support polygon at the end (positive CoM margin);
-3. there is no fall (the CoM stays above half its initial height) and the
-   simulation does not diverge.
+3. there is no fall (the CoM stays above half its initial height, and the
+   simulation does not diverge or the controller fail after the body left balance:
+   see :mod:`poise.simulate.simulator`) and the simulation does not diverge.
 
 :func:`compute_largest_recoverable_impulse` brackets the largest recoverable
 impulse by bisection: the bracket's lower end is recovered, its upper end is
@@ -214,6 +215,8 @@ def assess_recovery(impulse: float, result: SimulationResult) -> RecoveryOutcome
         reasons.append(f"a sole moved {1e3 * result.max_slip:.2f} mm (limit 1 mm)")
     if any(event.kind == "fall" for event in result.events):
         reasons.append("the mannequin fell")
+    if any(event.kind == "qp_failure" for event in result.events):
+        reasons.append("the controller failed after the body left balance")
     if not final_margin > 0.0:
         reasons.append(f"the CoM ended outside the support polygon (margin {final_margin:.4f} m)")
     return RecoveryOutcome(

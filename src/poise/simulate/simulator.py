@@ -7,11 +7,28 @@ trajectory with its balance measures, lists the events, and times itself.
 Engines: ``"ideal"`` integrates the QP's accelerations
 (:mod:`poise.simulate.ideal`); any :class:`~poise.simulate.engines.base.Engine`
 (rigid frictional contacts, driven by the QP's torques) can be passed instead, and
-then the state, the slips and the contact forces come from it. A simulation
-that diverges (a non-finite state, or a speed above :data:`MAX_SPEED`) raises
-:class:`~poise.errors.SimulationError` with the time and the cause; a QP that
-cannot be solved even when relaxed does too (the controller's
-:class:`~poise.errors.SolverError` becomes its cause).
+then the state, the slips and the contact forces come from it.
+
+**A fall is a result, a divergence is an error.** A simulation that diverges
+(a non-finite state, a speed above :data:`MAX_SPEED`, an engine's own error)
+raises :class:`~poise.errors.SimulationError` with the time and the cause; a QP
+that cannot be solved even when relaxed does too (the controller's
+:class:`~poise.errors.SolverError` becomes its cause) — *while the body
+stands*. Once it has **left balance**, that is
+
+1. it has fallen (a ``fall`` event: the CoM below
+   :data:`~poise.simulate.events.FALL_HEIGHT_RATIO` of its initial height), or
+2. its CoM was outside the support polygon at the last recorded sample (CoM
+   margin < 0: gravity tips it over its support, as a push that was not
+   recovered leaves it), or
+3. no contact bears load any more (every contact lifted off: airborne),
+
+the same failures are its fall, not an error: the run ends there with the record
+so far, and the summary lists the event — ``qp_failure`` for the controller
+(counted in ``qp_failures``, the detail says how balance was lost and the
+solver's message) and ``fall`` for a divergence (the detail gives its cause).
+A standing body (CoM inside its polygon, some contact loaded) that diverges or
+whose QP fails still raises: that is a numerical fault, never hidden.
 """
 
 from __future__ import annotations
@@ -226,6 +243,20 @@ def _check_state(q: np.ndarray, v: np.ndarray, time: float) -> None:
         )
 
 
+def _lost_balance(detector: EventDetector, margin: float, margin_time: float) -> str:
+    """Return how the body has left balance (module docstring), or ``""`` while it stands."""
+    if detector.fallen:
+        return "it had fallen"
+    if margin < 0.0:
+        return (
+            f"its CoM was {-1e3 * margin:.0f} mm outside the support polygon at "
+            f"t = {margin_time:.4f} s"
+        )
+    if detector.is_unsupported:
+        return "no contact bore load"
+    return ""
+
+
 def compute_held_response(
     model: pin.Model,
     data: pin.Data,
@@ -361,7 +392,10 @@ def simulate(
     controller does not know them. An engine applies them with its contacts; the
     ideal mode adds the acceleration they cause with the controller's contacts
     held (:func:`compute_held_response`). The run stops early at a fall
-    (``stop_on_fall``) or at the first event whose kind is in ``stop_on_events``.
+    (``stop_on_fall``) or at the first event whose kind is in ``stop_on_events``;
+    it always ends when, after the body has left balance, the controller fails
+    (a ``qp_failure`` event) or the state diverges (a ``fall`` event) — see the
+    module docstring for the rule; before that both raise.
     ``support_contacts`` names the contacts that support the body: the CoM and
     XCoM margins, the slip and lift-off events and ``max_slip`` use them only
     (default: every active contact; a hand pressing with a prescribed force on a
@@ -424,6 +458,7 @@ def simulate(
     step_times: list[float] = []
     max_errors: dict[str, float] = {}
     failures = 0
+    last_margin, last_margin_time = float("nan"), 0.0  # [m], [s]: the last finite CoM margin
     result: ControlStepResult | None = None
     engine_step: EngineStep | None = None
     if not isinstance(engine, str):
@@ -447,7 +482,20 @@ def simulate(
             try:
                 result = controller.step(q, v, time)
             except SolverError as error:
-                raise SimulationError(f"controller failed at t = {time:.4f} s: {error}") from error
+                lost = _lost_balance(detector, last_margin, last_margin_time)
+                if result is None or not lost:
+                    raise SimulationError(
+                        f"controller failed at t = {time:.4f} s: {error}"
+                    ) from error
+                detector.add(
+                    Event(
+                        time,
+                        "qp_failure",
+                        f"controller failed after the body left balance ({lost}): {error}",
+                    )
+                )
+                failures += 1
+                break
             step_times.append(result.timing.total)
             for name, task_error in result.task_errors.items():
                 if task_error.size:
@@ -462,6 +510,8 @@ def simulate(
             com, cop, zmp, margin, xcom_margin = _measure(
                 controller, q, v, result, data, support_contacts
             )
+            if math.isfinite(margin):
+                last_margin, last_margin_time = margin, time
         elif controlling:
             # Off the record the CoM only feeds the fall check: the controller's
             # model update computed it at this very (q, ν).
@@ -501,17 +551,33 @@ def simulate(
             if external_wrenches is None
             else _check_wrenches(external_wrenches(time, result), model, time)
         )
-        if isinstance(engine, str):
-            acceleration = result.acceleration
-            if applied:
-                acceleration = acceleration + compute_held_response(
-                    model, data, q, controller.active_contacts(), applied
+        try:
+            if isinstance(engine, str):
+                acceleration = result.acceleration
+                if applied:
+                    acceleration = acceleration + compute_held_response(
+                        model, data, q, controller.active_contacts(), applied
+                    )
+                q, v = integrate_ideal_unchecked(model, q, v, acceleration, time_step)
+            else:
+                engine_step = engine.step(
+                    result.torque, time_step, external_wrenches=applied or None
                 )
-            q, v = integrate_ideal_unchecked(model, q, v, acceleration, time_step)
-        else:
-            engine_step = engine.step(result.torque, time_step, external_wrenches=applied or None)
-            q, v = np.array(engine_step.q), np.array(engine_step.v)
-        _check_state(q, v, time + time_step)
+                q, v = np.array(engine_step.q), np.array(engine_step.v)
+            _check_state(q, v, time + time_step)
+        except SimulationError as error:
+            lost = _lost_balance(detector, last_margin, last_margin_time)
+            if not lost:
+                raise
+            detector.add(
+                Event(
+                    time + time_step,
+                    "fall",
+                    f"the body had left balance ({lost}), then the simulation ended: {error}",
+                )
+            )
+            integrated -= 1  # that step's state is not kept
+            break
     wall = clock.perf_counter() - start
     simulated = integrated * time_step
     milliseconds = 1e3 * np.array(step_times)
