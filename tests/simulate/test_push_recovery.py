@@ -18,7 +18,7 @@ from poise.simulate.push_recovery import (
 from poise.simulate.simulator import compute_held_response
 
 TIME_STEP = 2e-3  # [s], 500 Hz
-RECOVERY_DURATION = 1.2  # [s]: push at 0.2 s, then 1 s to recover
+RECOVERY_DURATION = 1.4  # [s]: push at 0.2–0.3 s, then 1.1 s (MINIMUM_OBSERVATION_WINDOW)
 LOWER_IMPULSE = 20.0  # [N·s], recovered (a forward push on the thorax)
 UPPER_IMPULSE = 60.0  # [N·s], not recovered
 HELD_TOLERANCE = 1e-9  # [m/s²], acceleration of a held contact body

@@ -20,12 +20,31 @@ contacts.
 
 :func:`compute_largest_recoverable_impulse` brackets the largest recoverable
 impulse by bisection: the bracket's lower end is recovered, its upper end is
-not (each end was simulated).
+not (each end was simulated). When every impulse up to
+:data:`BRACKET_GROWTH`:sup:`MAXIMUM_GROWTHS` times the given upper end (64×) is
+recovered, the answer is a lower bound ("recovers at least X N·s",
+:attr:`ImpulseBracket.is_lower_bound`), not an error.
+
+**Observation window.** The verdict is judged over the time simulated after the
+push ends, :math:`W = T_\text{run} - (t_\text{push} + T_\text{push})`, and
+depends on it: a run that ends before the CoM has come back, or before an
+unrecovered push has carried it out of the polygon, judges a push that is not
+recovered as recovered (a 0.5 s run gives 78.75 N·s where the full 2.2 s run
+gives 35–37.5 N·s). The bracket says its window. The CoM task is a critically
+damped spring of stiffness :math:`k` (:data:`COM_STIFFNESS`, 20 s⁻²,
+:math:`\omega = \sqrt{k}`); after a velocity impulse its excursion is
+:math:`x(t) \propto t\,e^{-\omega t}`, largest at :math:`1/\omega`, and back
+within 10 % of that peak at :math:`\omega t = 4.89`
+(:data:`RETURN_TIME_CONSTANTS`), i.e. :data:`MINIMUM_OBSERVATION_WINDOW` =
+1.09 s. A shorter window is warned about (``UserWarning``); a window of zero or
+less (the run ends before the push does) is refused.
 """
 
 from __future__ import annotations
 
 import logging
+import math
+import warnings
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Final
@@ -56,6 +75,7 @@ from poise.simulate.simulator import ExternalWrenches, SimulationResult, simulat
 __all__ = [
     "DEFAULT_PUSH_DURATION",
     "DEFAULT_PUSH_FRAME",
+    "MINIMUM_OBSERVATION_WINDOW",
     "ImpulseBracket",
     "Push",
     "RecoveryOutcome",
@@ -77,6 +97,10 @@ MAXIMUM_GROWTHS: Final[int] = 6  # [-] times the upper end may grow before givin
 COM_STIFFNESS: Final[float] = 20.0  # [1/s²]
 POSTURE_STIFFNESS: Final[float] = 10.0  # [1/s²]
 ANGULAR_MOMENTUM_DAMPING: Final[float] = 5.0  # [1/s]
+RETURN_FRACTION: Final[float] = 0.1  # [-] of the CoM's peak excursion, "come back"
+RETURN_TIME_CONSTANTS: Final[float] = 4.89  # [-] ω t where ω t e^(1 - ω t) = RETURN_FRACTION
+MINIMUM_OBSERVATION_WINDOW: Final[float] = RETURN_TIME_CONSTANTS / math.sqrt(COM_STIFFNESS)
+"""[s] after the push ends, ≈ 1.09 s: the CoM's return (module docstring)."""
 TIME_TOLERANCE: Final[float] = 1e-9  # [s], rounding of step times k Δt
 STOPPING_EVENTS: Final[tuple[str, ...]] = ("slip", "fall")
 """A run stops at the first of these events: the push is then not recovered."""
@@ -267,25 +291,90 @@ def run_push(
 
 @dataclass(frozen=True)
 class ImpulseBracket:
-    """The largest recoverable impulse lies in ``[lower, upper]`` [N·s]; every run kept."""
+    """The largest recoverable impulse lies in ``[lower, upper]`` [N·s]; every run kept.
+
+    ``upper`` is ``None`` when no impulse tried failed: the answer is then the lower
+    bound ``lower`` ("recovers at least …", :attr:`is_lower_bound`).
+    ``observation_window`` [s] is the time each run simulated after the push ended,
+    over which recovery was judged (module docstring).
+    """
 
     lower: RecoveryOutcome
-    upper: RecoveryOutcome
+    upper: RecoveryOutcome | None
     outcomes: tuple[RecoveryOutcome, ...]
+    observation_window: float = float("nan")  # [s]
 
     @property
     def largest_recoverable_impulse(self) -> float:
         """The bracket's lower end [N·s]: the largest impulse seen recovered."""
         return self.lower.impulse
 
+    @property
+    def is_lower_bound(self) -> bool:
+        """Whether every impulse tried was recovered (no failed impulse bounds the answer)."""
+        return self.upper is None
+
+    def describe(self) -> str:
+        """Return the answer in words, with its observation window."""
+        window = f"judged over {self.observation_window:.2f} s after the push"
+        if self.upper is None:
+            return f"recovers at least {self.lower.impulse:.2f} N·s ({window})"
+        return (
+            f"largest recoverable impulse {self.lower.impulse:.2f} N·s, fails at "
+            f"{self.upper.impulse:.2f} N·s: {self.upper.reason} ({window})"
+        )
+
     def to_dict(self) -> dict[str, object]:
-        """Return the bracket as JSON-ready data (impulses [N·s])."""
+        """Return the bracket as JSON-ready data (impulses [N·s], window [s]).
+
+        For a lower bound ``smallest_failed_impulse`` is ``None`` (JSON null) and
+        ``failure`` says that every impulse tried was recovered.
+        """
+        window = self.observation_window
         return {
             "largest_recoverable_impulse": self.lower.impulse,
-            "smallest_failed_impulse": self.upper.impulse,
-            "failure": self.upper.reason,
+            "smallest_failed_impulse": None if self.upper is None else self.upper.impulse,
+            "failure": (
+                f"every impulse tried, up to {self.lower.impulse:g} N·s, was recovered: "
+                "the answer is a lower bound"
+                if self.upper is None
+                else self.upper.reason
+            ),
+            "is_lower_bound": self.is_lower_bound,
+            "observation_window": window if math.isfinite(window) else None,
+            "minimum_observation_window": MINIMUM_OBSERVATION_WINDOW,
+            "answer": self.describe(),
             "runs": [outcome.to_dict() for outcome in self.outcomes],
         }
+
+
+def _observation_window(
+    build_setup: Callable[[], MotionSetup], push_options: Mapping[str, Any]
+) -> float:
+    """Return the time [s] simulated after the push ends; refuse none, warn when too short."""
+    duration = push_options.get("duration")
+    if duration is None:
+        duration = build_setup().duration
+    end = push_options.get("start", DEFAULT_PUSH_START) + push_options.get(
+        "push_duration", DEFAULT_PUSH_DURATION
+    )
+    window = float(duration) - float(end)
+    if not window > 0.0:
+        raise SimulationError(
+            f"duration must outlast the push (it ends at {end:g} s), got {duration:g} s; "
+            f"simulate at least {MINIMUM_OBSERVATION_WINDOW:.2f} s after it, i.e. "
+            f"duration >= {end + MINIMUM_OBSERVATION_WINDOW:.2f} s"
+        )
+    if window < MINIMUM_OBSERVATION_WINDOW:
+        warnings.warn(
+            f"the run observes {window:.2f} s after the push, less than the "
+            f"{MINIMUM_OBSERVATION_WINDOW:.2f} s the CoM needs to come back: pushes that are not "
+            f"recovered may be judged recovered; use duration >= "
+            f"{end + MINIMUM_OBSERVATION_WINDOW:.2f} s",
+            UserWarning,
+            stacklevel=3,
+        )
+    return window
 
 
 def compute_largest_recoverable_impulse(
@@ -302,8 +391,12 @@ def compute_largest_recoverable_impulse(
     ``build_setup`` and ``build_engine`` give a fresh controller and engine for each
     run; ``push_options`` go to :func:`run_push` (direction, frame, start,
     push_duration, duration, time_step). The upper end grows by
-    :data:`BRACKET_GROWTH` while it is recovered; a lower end that is not recovered
-    raises :class:`~poise.errors.SimulationError`.
+    :data:`BRACKET_GROWTH` while it is recovered, at most :data:`MAXIMUM_GROWTHS`
+    times; if it is still recovered the bracket is a lower bound (``upper`` is
+    ``None``). A lower end that is not recovered raises
+    :class:`~poise.errors.SimulationError`, and so does a run that ends before
+    the push does; a window after the push shorter than
+    :data:`MINIMUM_OBSERVATION_WINDOW` is warned about (module docstring).
     """
     if not (0.0 <= lower < upper):
         raise SimulationError(
@@ -311,6 +404,7 @@ def compute_largest_recoverable_impulse(
         )
     if iterations < 0:
         raise SimulationError(f"iterations must be >= 0, got {iterations}")
+    window = _observation_window(build_setup, push_options)
 
     def run(impulse: float) -> RecoveryOutcome:
         outcome = run_push(build_setup, build_engine, impulse, **push_options)
@@ -328,10 +422,8 @@ def compute_largest_recoverable_impulse(
     growths = 0
     while high.recovered:
         if growths == MAXIMUM_GROWTHS:
-            raise SimulationError(
-                f"impulse {high.impulse} N·s is still recovered after {growths} growths; "
-                "give a larger upper bound"
-            )
+            LOGGER.info("push %.3f N·s still recovered: a lower bound", high.impulse)
+            return ImpulseBracket(high, None, tuple(outcomes), window)
         low = high
         high = run(high.impulse * BRACKET_GROWTH)
         growths += 1
@@ -341,4 +433,4 @@ def compute_largest_recoverable_impulse(
             low = middle
         else:
             high = middle
-    return ImpulseBracket(low, high, tuple(outcomes))
+    return ImpulseBracket(low, high, tuple(outcomes), window)
