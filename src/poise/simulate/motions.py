@@ -91,7 +91,17 @@ def check_positive(**values: float) -> None:
             raise ShapeError(f"{name} must be a positive number, got {value!r}")
 
 
+def check_friction(friction: float) -> None:
+    """Raise :class:`ShapeError` unless ``friction`` is a finite Coulomb coefficient ≥ 0."""
+    if not (isinstance(friction, (int, float)) and np.isfinite(friction) and friction >= 0.0):
+        raise ShapeError(
+            f"friction must be a finite Coulomb coefficient >= 0 [-], got {friction!r}; "
+            f"give e.g. {DEFAULT_FRICTION} (shoe on a dry floor)"
+        )
+
+
 def _standing(mannequin: Any, friction: float) -> tuple[np.ndarray, list[Contact], pin.Data]:
+    check_friction(friction)
     check_contact_sites(mannequin, (*FOOT_SITES, HAND_SITE))
     configuration = np.array(mannequin.posture("standing"), dtype=float)
     data = mannequin.model.createData()
@@ -131,7 +141,7 @@ def build_reaching(
     settings: ControllerSettings | None = None,
 ) -> MotionSetup:
     """Return the reaching setup of Fig. 3.11 (see the module docstring)."""
-    check_positive(duration=duration)
+    check_positive(reach_time=reach_time, duration=duration)
     offset_vector = np.asarray(offset, dtype=float)
     if offset_vector.shape != (3,) or not np.all(np.isfinite(offset_vector)):
         raise ShapeError(f"offset must be 3 finite numbers (dx, dy, dz) [m, world], got {offset!r}")

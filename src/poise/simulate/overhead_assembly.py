@@ -60,6 +60,7 @@ from poise.simulate.motions import (
     FOOT_SITES,
     MotionSetup,
     check_contact_sites,
+    check_friction,
 )
 from poise.simulate.simulator import ExternalWrenches, SimulationResult, simulate
 
@@ -251,6 +252,7 @@ def build_overhead_assembly(
         )
     heading = heading / length
     check_contact_sites(mannequin, FOOT_SITES)
+    check_friction(friction)
     model = mannequin.model
     if isinstance(posture, str):
         q = np.array(mannequin.posture(posture), dtype=float)

@@ -68,6 +68,7 @@ from poise.simulate.motions import (
     FOOT_SITES,
     MotionSetup,
     check_contact_sites,
+    check_friction,
     check_positive,
 )
 from poise.simulate.simulator import ExternalWrenches, SimulationResult, simulate
@@ -193,6 +194,7 @@ def build_push_recovery(
     """
     check_positive(duration=duration)
     check_contact_sites(mannequin, FOOT_SITES)
+    check_friction(friction)
     configuration = np.array(mannequin.posture("standing"), dtype=float)
     model = mannequin.model
     data = model.createData()

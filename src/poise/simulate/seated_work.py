@@ -57,6 +57,7 @@ from poise.simulate.motions import (
     FOOT_SITES,
     MotionSetup,
     check_contact_sites,
+    check_friction,
     check_positive,
 )
 from poise.simulate.sit_to_stand import (
@@ -178,6 +179,13 @@ def build_seated_work(
     """
     sites = mannequin.contact_sites
     check_contact_sites(mannequin, (*FOOT_SITES, *SEAT_SITES, TABLE_HAND, REACHING_HAND))
+    check_friction(friction)
+    reach_vector = np.asarray(reach, dtype=float)
+    if reach_vector.shape != (2,) or not np.all(np.isfinite(reach_vector)):
+        raise ShapeError(
+            f"reach must be 2 finite numbers (forward, lateral) [m] from the working shoulder, "
+            f"got {reach!r}; give e.g. (0.45, 0.0)"
+        )
     check_positive(
         table_height=table_height,
         lean_force=lean_force,
@@ -215,7 +223,7 @@ def build_seated_work(
             f"duration must cover the reach, ≥ {reach_start + reach_time:.3f} s, got {duration}"
         )
     hand_start = np.array(_frame(REACHING_HAND).translation)
-    forward, lateral = (float(value) for value in reach)
+    forward, lateral = (float(value) for value in reach_vector)
     hand_goal = _shoulder(REACHING_SHOULDER) + np.array([forward, lateral, 0.0])
     hand_goal[2] = table_height + reach_height
 

@@ -59,6 +59,7 @@ from poise.simulate.motions import (
     FOOT_SITES,
     MotionSetup,
     check_contact_sites,
+    check_friction,
     check_positive,
 )
 
@@ -311,6 +312,7 @@ def build_sit_to_stand(
     uses DAQP (:data:`SEATED_SOLVER`).
     """
     check_contact_sites(mannequin, (*FOOT_SITES, *SEAT_SITES))
+    check_friction(friction)
     check_positive(
         lean_time=lean_time,
         seat_ramp=seat_ramp,
