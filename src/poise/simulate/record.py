@@ -10,7 +10,12 @@ support polygon (the static CoM region when the contacts are not coplanar);
 ``xcom_margin`` (n,) [m] (``nan`` when not given), Hof's margin of stability of the extrapolated CoM
 :math:`c + \dot c/\omega_0`, :math:`\omega_0 = \sqrt{g/h}` with :math:`h` the CoM
 height above the lowest contact (``nan`` without a support polygon);
-``qp_status`` (n,) ``"solved"`` or ``"relaxed"``.
+``qp_status`` (n,) ``"solved"`` or ``"relaxed"``; per frame that an external
+wrench was applied to (``simulate(…, external_wrenches=)``: a push, a panel's
+reaction on the palms), ``external_wrenches[frame]`` (n, 6) ``(f, τ)`` [N, N·m]
+at the frame origin in world axes, applied during the step that starts at the
+sample (zeros while none is). Files name them ``external:<frame>`` (NPZ),
+``external_wrenches`` (JSON) and ``external_<frame>_<fx…tz>`` (CSV columns).
 
 The JSON file is strict JSON: ``nan`` is written ``null`` and ``±inf`` as the
 strings ``"inf"`` and ``"-inf"``; :func:`load_record` reads them back.
@@ -82,6 +87,7 @@ class TrajectoryRecord:
     com_margin: np.ndarray
     qp_status: tuple[str, ...]
     xcom_margin: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    external_wrenches: Mapping[str, np.ndarray] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         for name in _ARRAYS:
@@ -107,15 +113,16 @@ class TrajectoryRecord:
                     f"{array.shape}"
                 )
             object.__setattr__(self, name, _read_only(array))
-        wrenches = {}
-        for name, value in self.contact_wrenches.items():
-            array = np.asarray(value, dtype=float)
-            if array.shape != (count, 6):
-                raise ShapeError(
-                    f"contact_wrenches[{name!r}] must have shape ({count}, 6), got {array.shape}"
-                )
-            wrenches[name] = _read_only(array)
-        object.__setattr__(self, "contact_wrenches", MappingProxyType(wrenches))
+        for field_name in ("contact_wrenches", "external_wrenches"):
+            wrenches = {}
+            for name, value in getattr(self, field_name).items():
+                array = np.asarray(value, dtype=float)
+                if array.shape != (count, 6):
+                    raise ShapeError(
+                        f"{field_name}[{name!r}] must have shape ({count}, 6), got {array.shape}"
+                    )
+                wrenches[name] = _read_only(array)
+            object.__setattr__(self, field_name, MappingProxyType(wrenches))
         if len(self.qp_status) != count:
             raise ShapeError(f"qp_status must have {count} entries, got {len(self.qp_status)}")
 
@@ -133,6 +140,9 @@ class TrajectoryRecord:
         for contact, array in self.contact_wrenches.items():
             for index, axis in enumerate(("fx", "fy", "fz", "tx", "ty", "tz")):
                 columns[f"wrench_{contact}_{axis}"] = array[:, index]
+        for frame, array in self.external_wrenches.items():
+            for index, axis in enumerate(("fx", "fy", "fz", "tx", "ty", "tz")):
+                columns[f"external_{frame}_{axis}"] = array[:, index]
         columns["com_margin"] = self.com_margin
         columns["xcom_margin"] = self.xcom_margin
         return columns
@@ -162,6 +172,8 @@ class TrajectoryRecord:
             arrays = {name: np.asarray(getattr(self, name)) for name in _ARRAYS}
             for contact, array in self.contact_wrenches.items():
                 arrays[f"wrench:{contact}"] = np.asarray(array)
+            for frame, array in self.external_wrenches.items():
+                arrays[f"external:{frame}"] = np.asarray(array)
             arrays["qp_status"] = np.array(self.qp_status)
             np.savez_compressed(target, **arrays)  # type: ignore[arg-type]
             return target
@@ -170,6 +182,9 @@ class TrajectoryRecord:
             payload: dict[str, object] = {name: _json_list(getattr(self, name)) for name in _ARRAYS}
             payload["contact_wrenches"] = {
                 name: _json_list(array) for name, array in self.contact_wrenches.items()
+            }
+            payload["external_wrenches"] = {
+                name: _json_list(array) for name, array in self.external_wrenches.items()
             }
             payload["qp_status"] = list(self.qp_status)
             # The widths keep the shape of a record without samples ([] has no columns).
@@ -190,7 +205,7 @@ class TrajectoryRecord:
 
 
 _REQUIRED = tuple(name for name in _ARRAYS if name != "xcom_margin")
-_Read = tuple[dict[str, np.ndarray], dict[str, np.ndarray], tuple[str, ...]]
+_Read = tuple[dict[str, np.ndarray], dict[str, np.ndarray], tuple[str, ...], dict[str, np.ndarray]]
 
 
 def load_record(path: str | Path) -> TrajectoryRecord:
@@ -211,9 +226,9 @@ def load_record(path: str | Path) -> TrajectoryRecord:
         raise DataError(f"record file {str(source)!r} does not exist; check the path")
     try:
         if suffix == ".npz":
-            arrays, wrenches, status = _read_npz(source)
+            arrays, wrenches, status, external = _read_npz(source)
         else:
-            arrays, wrenches, status = _read_json(source)
+            arrays, wrenches, status, external = _read_json(source)
     except DataError:
         raise
     except (OSError, ValueError, EOFError, zipfile.BadZipFile) as error:
@@ -226,7 +241,9 @@ def load_record(path: str | Path) -> TrajectoryRecord:
         raise DataError(
             f"{source.name} lacks the fields {missing}; it was not written by TrajectoryRecord.save"
         )
-    return TrajectoryRecord(**arrays, contact_wrenches=wrenches, qp_status=status)
+    return TrajectoryRecord(
+        **arrays, contact_wrenches=wrenches, qp_status=status, external_wrenches=external
+    )
 
 
 def _read_npz(source: Path) -> _Read:
@@ -237,9 +254,16 @@ def _read_npz(source: Path) -> _Read:
                 "TrajectoryRecord.save"
             )
         arrays = {name: archive[name] for name in _ARRAYS if name in archive.files}
-        wrenches = {key.split(":", 1)[1]: archive[key] for key in archive.files if ":" in key}
+        wrenches = {
+            key.split(":", 1)[1]: archive[key] for key in archive.files if key.startswith("wrench:")
+        }
+        external = {
+            key.split(":", 1)[1]: archive[key]
+            for key in archive.files
+            if key.startswith("external:")
+        }
         status = tuple(str(value) for value in archive["qp_status"])
-    return arrays, wrenches, status
+    return arrays, wrenches, status, external
 
 
 def _read_json(source: Path) -> _Read:
@@ -259,11 +283,11 @@ def _read_json(source: Path) -> _Read:
     for name, array in arrays.items():
         if _RANKS[name] == 2 and array.size == 0 and isinstance(widths.get(name), int):
             arrays[name] = array.reshape(0, widths[name])
-    wrenches = {
-        name: np.array(value, dtype=float).reshape(-1, 6)
-        for name, value in payload["contact_wrenches"].items()
-    }
-    return arrays, wrenches, tuple(str(value) for value in payload["qp_status"])
+    wrenches, external = (
+        {name: np.array(value, dtype=float).reshape(-1, 6) for name, value in group.items()}
+        for group in (payload["contact_wrenches"], payload.get("external_wrenches", {}))
+    )
+    return arrays, wrenches, tuple(str(value) for value in payload["qp_status"]), external
 
 
 class TrajectoryRecorder:
@@ -272,6 +296,7 @@ class TrajectoryRecorder:
     def __init__(self) -> None:
         self._rows: dict[str, list[np.ndarray]] = {name: [] for name in _ARRAYS}
         self._wrenches: list[dict[str, np.ndarray]] = []
+        self._external: list[dict[str, np.ndarray]] = []
         self._status: list[str] = []
 
     def append(
@@ -287,8 +312,9 @@ class TrajectoryRecorder:
         com_margin: float,
         xcom_margin: float,
         qp_status: str,
+        external_wrenches: Mapping[str, np.ndarray] | None = None,
     ) -> None:
-        """Add one sample; a contact absent from a sample is recorded there as zero."""
+        """Add one sample; a contact or a pushed frame absent from it is recorded as zero."""
         values = {
             "time": np.array(time),
             "configuration": configuration,
@@ -305,15 +331,27 @@ class TrajectoryRecorder:
         self._wrenches.append(
             {name: np.array(w, dtype=float) for name, w in contact_wrenches.items()}
         )
+        self._external.append(
+            {name: np.array(w, dtype=float) for name, w in (external_wrenches or {}).items()}
+        )
         self._status.append(qp_status)
 
     def finish(self) -> TrajectoryRecord:
         """Return the frozen record of every sample appended so far."""
         arrays = {name: np.array(rows, dtype=float) for name, rows in self._rows.items()}
-        names = list(dict.fromkeys(name for sample in self._wrenches for name in sample))
-        zero = np.zeros(6)
-        wrenches = {
-            name: np.array([sample.get(name, zero) for sample in self._wrenches]).reshape(-1, 6)
-            for name in names
-        }
-        return TrajectoryRecord(**arrays, contact_wrenches=wrenches, qp_status=tuple(self._status))
+        return TrajectoryRecord(
+            **arrays,
+            contact_wrenches=_stack(self._wrenches),
+            qp_status=tuple(self._status),
+            external_wrenches=_stack(self._external),
+        )
+
+
+def _stack(samples: list[dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
+    """Return ``{name: (n, 6)}`` from per-sample wrenches, zeros where a name is absent."""
+    names = list(dict.fromkeys(name for sample in samples for name in sample))
+    zero = np.zeros(6)
+    return {
+        name: np.array([sample.get(name, zero) for sample in samples]).reshape(-1, 6)
+        for name in names
+    }

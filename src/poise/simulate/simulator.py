@@ -389,7 +389,8 @@ def simulate(
     to the body during the step that starts at ``time`` [s] (``step`` is the
     controller's result for it) — ``{frame: (f, τ)}``
     [N, N·m], world axes at the frame origin (pushes, a panel's reaction); the
-    controller does not know them. An engine applies them with its contacts; the
+    controller does not know them; the record keeps them per frame
+    (``record.external_wrenches``). An engine applies them with its contacts; the
     ideal mode adds the acceleration they cause with the controller's contacts
     held (:func:`compute_held_response`). The run stops early at a fall
     (``stop_on_fall``) or at the first event whose kind is in ``stop_on_events``;
@@ -502,6 +503,11 @@ def simulate(
                     size = math.sqrt(float(task_error @ task_error))
                     max_errors[name] = max(max_errors.get(name, 0.0), size)
         assert result is not None
+        applied = (
+            None
+            if external_wrenches is None
+            else _check_wrenches(external_wrenches(time, result), model, time)
+        )
         relaxed = result.blocking_constraints if result.status == "relaxed" else None
         failures += controlling and relaxed is not None
         recording = index % stride == 0 or index == steps
@@ -542,15 +548,11 @@ def simulate(
                 margin,
                 xcom_margin,
                 result.status,
+                external_wrenches=applied,
             )
         if index == steps or stopping or (stop_on_fall and detector.fallen):
             break
         integrated += 1
-        applied = (
-            None
-            if external_wrenches is None
-            else _check_wrenches(external_wrenches(time, result), model, time)
-        )
         try:
             if isinstance(engine, str):
                 acceleration = result.acceleration
