@@ -154,3 +154,24 @@ def test_simulate_without_a_report_runs_no_static_analysis(
     monkeypatch.setattr(poise.report.motion_report, "analyze_motion_frames", refuse)
     assert main(["simulate", "quiet_standing", "--duration", "0.05", "--json"]) == 0
     assert set(json.loads(capsys.readouterr().out)) == SUMMARY_KEYS
+
+
+def test_a_push_recovery_lower_bound_is_printed(capsys: pytest.CaptureFixture[str]) -> None:
+    """When every impulse tried was recovered, the summary prints the lower bound, no crash."""
+    from poise.cli.simulate import _print_assessment
+    from poise.simulate.push_recovery import ImpulseBracket, RecoveryOutcome
+
+    recovered = [RecoveryOutcome(impulse, True, "", 0.0, 0.05, None) for impulse in (10.0, 20.0)]
+    failed = RecoveryOutcome(40.0, False, "fall at 0.9 s", 0.0, -0.2, None)
+    for upper, expected in (
+        (None, "  recovers at least 20.00 N·s (judged over 1.20 s after the push)\n"),
+        (
+            failed,
+            "  largest recoverable impulse 20.00 N·s, fails at 40.00 N·s: fall at 0.9 s "
+            "(judged over 1.20 s after the push)\n",
+        ),
+    ):
+        outcomes = (*recovered, failed) if upper else tuple(recovered)
+        bracket = ImpulseBracket(recovered[-1], upper, outcomes, observation_window=1.2)
+        _print_assessment({"push_recovery": bracket.to_dict()})
+        assert capsys.readouterr().out == expected

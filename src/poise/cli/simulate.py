@@ -170,10 +170,9 @@ def _print_assessment(summary: dict[str, Any]) -> None:
     """Print the push-recovery bracket or the overhead-assembly limits, if any."""
     recovery = summary.get("push_recovery")
     if recovery is not None:
-        print(
-            f"  largest recoverable impulse {recovery['largest_recoverable_impulse']:.2f} N·s "
-            f"(fails at {recovery['smallest_failed_impulse']:.2f} N·s: {recovery['failure']})"
-        )
+        # "largest recoverable impulse X N·s, fails at Y N·s: …" or, when every impulse
+        # tried was recovered, the lower bound "recovers at least X N·s"; with its window.
+        print(f"  {recovery['answer']}")
     overhead = summary.get("overhead_assembly")
     if overhead is not None:
         simulated = overhead["simulated_limit"]
