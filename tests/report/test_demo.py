@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import html
 import json
+import re
 from pathlib import Path
 from typing import Any
 
@@ -72,4 +73,7 @@ def test_demo_page_states_the_friction_the_motion_used(demo_output: tuple[Path, 
     scenario = html.unescape(
         page.split('id="scenario">Scenario</h2><pre>', 1)[1].split("</pre>")[0]
     )
-    assert f"# friction mu = {mu:g} at l_sole, r_sole along the motion" in scenario
+    assert f"# friction mu = {mu:g} at l_sole, r_sole, as standing, along the motion" in scenario
+    # One μ for the whole demo: the standing scenario's soles have the motion's μ.
+    soles = re.findall(r"site: [lr]_sole, mu: ([0-9.]+)", scenario)
+    assert len(soles) == 2 and {float(value) for value in soles} == {mu}

@@ -99,8 +99,11 @@ def run_demo(output: str | Path, progress: Progress | None = None) -> DemoResult
     standing_figures = build_static_figures(
         built.placed_stance, built.mass, built.com, standing, built.friction_options
     )
+    # The reaching motion stands on the same soles, with the same friction, as the
+    # standing analysis: one μ for the whole demo, read from the scenario file.
+    mu = _sole_friction(built)
     report_progress(0.15, "reaching simulation")
-    setup = build_reaching(mannequin)
+    setup = build_reaching(mannequin, friction=mu)
     result = simulate(
         setup.controller,
         setup.configuration,
@@ -111,7 +114,7 @@ def run_demo(output: str | Path, progress: Progress | None = None) -> DemoResult
         progress=lambda fraction: report_progress(0.15 + 0.45 * fraction, "reaching simulation"),
     )
     report_progress(0.6, "analysis along the motion")
-    friction = {site: DEFAULT_FRICTION for site in FOOT_SITES}
+    friction = {site: mu for site in FOOT_SITES}
     times = np.arange(0.0, result.duration + 1e-9, ANALYSIS_PERIOD).tolist()
     along = analyze_motion_frames(mannequin, result.record, friction, times)
     report_progress(0.75, "figures and report")
@@ -126,7 +129,7 @@ def run_demo(output: str | Path, progress: Progress | None = None) -> DemoResult
         scenario=scenario_path.read_text(encoding="utf-8")
         + f"\n# then reaching (poise.simulate.motions.build_reaching): right hand to "
         f"{np.round(setup.targets['right_hand'], 3).tolist()} m in {setup.duration:.1f} s,\n"
-        f"# friction mu = {DEFAULT_FRICTION:g} at {', '.join(FOOT_SITES)} along the motion "
+        f"# friction mu = {mu:g} at {', '.join(FOOT_SITES)}, as standing, along the motion "
         "(its cones, friction use and analyses)\n",
         figures_folder=folder / "figures",
         extra_figures={f"standing_{name}": figure for name, figure in standing_figures.items()},
@@ -170,3 +173,13 @@ def run_demo(output: str | Path, progress: Progress | None = None) -> DemoResult
         simulated_time=result.duration,
         wall_time=clock.perf_counter() - start,
     )
+
+
+def _sole_friction(built: Any) -> float:
+    """Return the Coulomb coefficient the scenario gives both soles (else the default)."""
+    given = {
+        float(entry.mu)
+        for entry in built.scenario.contacts
+        if entry.site in FOOT_SITES and entry.mu is not None
+    }
+    return given.pop() if len(given) == 1 else DEFAULT_FRICTION
