@@ -7,6 +7,7 @@ Set ``POISE_REPORT_SCREENSHOT=path.png`` to keep the page's screenshot.
 
 from __future__ import annotations
 
+import copy
 import io
 import os
 import shutil
@@ -43,6 +44,7 @@ WIDE_SHOWN_SHARE = 0.9  # a wide figure is shown at 90 % of the page's width or 
 SHOWN_PAGE_WIDTH = 1100  # [pixel] the report's text width in the 1280-pixel window, at least
 SQUARE_REGION = np.array([[-0.1, -0.1], [0.1, -0.1], [0.1, 0.1], [-0.1, 0.1]])
 ARMS_UP = 3.1  # [rad] shoulder flexion of arms raised straight overhead
+ARROW_SHARE = 0.0005  # a 0.6 m arrow covers at least 0.05 % of the canvas' pixels
 
 
 @pytest.fixture(scope="module")
@@ -211,3 +213,30 @@ def test_the_blank_check_sees_an_empty_canvas(browser: webdriver.Chrome, tmp_pat
     browser.get(page.resolve().as_uri())
     pixels = _canvas_pixels(browser)
     assert _changed_share(pixels, np.broadcast_to(BACKGROUND, pixels.shape)) == 0.0
+
+
+def test_an_applied_force_is_drawn_in_its_own_colour(
+    browser: webdriver.Chrome, tmp_path: Path
+) -> None:
+    """A push on the thorax adds an arrow of the applied forces' colour (cyan, not red)."""
+    mannequin = build_mannequin(1.75, 75.0)
+    scene = build_scene(
+        mannequin,
+        mannequin.posture("standing"),
+        external_wrenches=[{"thorax": [0.0, 600.0, 0.0, 0.0, 0.0, 0.0]}],
+    )
+    assert len(scene["frames"][0]["external_arrows"]) == 1
+    bare = copy.deepcopy(scene)
+    bare["frames"][0]["external_arrows"] = []
+    canvases = []
+    for name, drawn in (("pushed", scene), ("bare", bare)):
+        page = write_report(tmp_path / f"{name}.html", analyses={"a": {"reason": "r"}}, scene=drawn)
+        browser.get(page.resolve().as_uri())
+        assert _errors(browser) == []
+        canvases.append(_canvas_pixels(browser))
+    pushed, without = canvases
+    changed = np.abs(pushed - without).max(axis=-1) > COLOUR_STEP
+    assert changed.mean() >= ARROW_SHARE
+    red, green, blue = pushed[changed].T
+    # the palette's #17becf, shaded: green and blue well above red
+    assert np.mean((green > red + COLOUR_STEP) & (blue > red + COLOUR_STEP)) > 0.9

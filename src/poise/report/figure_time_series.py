@@ -1,8 +1,9 @@
-r"""Time series: balance margins, contact forces against friction, torques against limits.
+r"""Time series: margins, contact forces against friction, torques, applied wrenches.
 
 Contact forces are shown as the normal force :math:`f_n` [N] (from zero) and as the share of
 friction used, :math:`\|f_t\| / (\mu f_n)` (eq. 3.14: at most 1 without sliding);
-joint torques as :math:`|\tau_j| / \tau_{j,\max}` (at most 1 within the limits).
+joint torques as :math:`|\tau_j| / \tau_{j,\max}` (at most 1 within the limits); the
+external wrenches applied to the body as :math:`\|f\|` [N] and :math:`\|\tau\|` [N·m].
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from matplotlib.figure import Figure
 
 from poise.errors import DataError
 from poise.report._arrays import as_matrix, as_series, as_times, as_vector
+from poise.report.applied_wrenches import APPLIED_TORQUE
 from poise.report.canvas import DEFAULT_SIZE, create_figure
 from poise.report.palette import COLORS
 
@@ -27,6 +29,7 @@ __all__ = [
     "UNLOADED_FORCE",
     "compute_friction_use",
     "plot_contact_forces",
+    "plot_external_wrenches",
     "plot_joint_torques",
     "plot_margins",
 ]
@@ -214,4 +217,64 @@ def plot_joint_torques(
         ncol=TORQUE_LEGEND_COLUMNS,
         frameon=False,
     )
+    return figure
+
+
+def plot_external_wrenches(
+    times: Any,
+    wrenches: Mapping[str, Any],
+    *,
+    title: str = "External wrenches applied to the body",
+    size: tuple[int, int] = DEFAULT_SIZE,
+) -> Figure:
+    r"""Draw, per frame, :math:`\|f\|` [N] and, if any is non-zero, :math:`\|\tau\|` [N·m].
+
+    Args:
+        times: sample times (n,) [s].
+        wrenches: {frame name: (f, τ) (n, 6) [N, N·m]} applied at the frame origin.
+
+    The torques' axes are drawn only when some :math:`\|\tau\|` exceeds
+    :data:`~poise.report.applied_wrenches.APPLIED_TORQUE` (a push is a force alone).
+    Lines have gids ``external_force:<frame>`` and ``external_torque:<frame>``.
+    """
+    samples = as_times(times)
+    if not wrenches:
+        raise DataError("wrenches must name at least one frame, got an empty mapping")
+    series = {}
+    for name, value in wrenches.items():
+        matrix = as_matrix(f"wrenches[{name!r}]", value, 6)
+        if matrix.shape[0] != samples.shape[0]:
+            raise DataError(
+                f"wrenches[{name!r}] must have one row per time ({samples.shape[0]}), got "
+                f"{matrix.shape[0]}"
+            )
+        series[name] = matrix
+    forces = {name: np.linalg.norm(matrix[:, :3], axis=1) for name, matrix in series.items()}
+    torques = {name: np.linalg.norm(matrix[:, 3:], axis=1) for name, matrix in series.items()}
+    with_torques = any(float(values.max()) > APPLIED_TORQUE for values in torques.values())
+    figure = create_figure(size)
+    force_axes = figure.add_subplot(2, 1, 1) if with_torques else figure.add_subplot()
+    panels = [(force_axes, forces, "external_force", "force |f| [N]")]
+    if with_torques:
+        torque_axes = figure.add_subplot(2, 1, 2, sharex=force_axes)
+        panels.append((torque_axes, torques, "external_torque", "torque |τ| [N·m]"))
+    color = COLORS["external_force"]
+    for axes, magnitudes, kind, label in panels:
+        for index, (name, values) in enumerate(magnitudes.items()):
+            # Steps: a recorded wrench is applied over the step that starts at its sample.
+            (line,) = axes.plot(
+                samples,
+                values,
+                label=name,
+                color=color,
+                linestyle=_line_style(index),
+                drawstyle="steps-post",
+            )
+            line.set_gid(f"{kind}:{name}")
+        axes.set_ylim(bottom=0.0)
+        axes.set_ylabel(label)
+        axes.grid(True, alpha=0.3)
+        axes.legend(loc="best", fontsize="x-small")
+    force_axes.set_title(title)
+    panels[-1][0].set_xlabel("time [s]")
     return figure

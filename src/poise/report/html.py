@@ -25,7 +25,12 @@ from matplotlib.figure import Figure
 
 from poise.errors import DataError
 from poise.report.canvas import DOTS_PER_INCH
-from poise.report.tables import render_events_table, render_margins_table, render_versions_table
+from poise.report.tables import (
+    render_applied_wrenches_table,
+    render_events_table,
+    render_margins_table,
+    render_versions_table,
+)
 from poise.report.versions import compute_versions
 
 __all__ = [
@@ -68,6 +73,7 @@ _LEGEND = (
     ("support_polygon", "support region"),
     ("contact_surface", "contact surfaces"),
     ("force", "contact forces"),
+    ("external_force", "applied external forces"),
     ("friction_cone", "friction cones"),
     ("com", "CoM and its ground projection"),
     ("zmp", "ZMP"),
@@ -146,6 +152,7 @@ def render_report(
     scenario: str | Mapping[str, Any] | None = None,
     events: Sequence[Mapping[str, Any]] | None = None,
     summary: str = "",
+    applied_wrenches: Sequence[Mapping[str, Any]] | None = None,
 ) -> str:
     """Return the report page as HTML text (see :func:`write_report` for the arguments)."""
     if not analyses:
@@ -169,6 +176,13 @@ def render_report(
     if events is not None:
         table = render_events_table(events) if events else "<p>No event.</p>"
         parts.append(f'<section><h2 id="events">Events</h2>{table}</section>')
+    if applied_wrenches:
+        parts.append(
+            '<section><h2 id="applied">Applied wrenches</h2><p>External wrenches applied '
+            "to the body, at each frame's origin in world axes (arrows in the 3-D view, "
+            "magnitudes in the figure of external wrenches):</p>"
+            f"{render_applied_wrenches_table(applied_wrenches)}</section>"
+        )
     if figures:
         images = "".join(_figure_html(name, figure) for name, figure in figures.items())
         parts.append(
@@ -220,6 +234,7 @@ def write_report(
     scenario: str | Mapping[str, Any] | None = None,
     events: Sequence[Mapping[str, Any]] | None = None,
     summary: str = "",
+    applied_wrenches: Sequence[Mapping[str, Any]] | None = None,
 ) -> Path:
     """Write the self-contained report page to ``path``; return the path.
 
@@ -234,6 +249,9 @@ def write_report(
         events: rows of the events table, e.g. ``{"time": 0.5, "event": "…"}``; an
             empty sequence says "No event.", None (not a motion) leaves the table out.
         summary: one paragraph under the title.
+        applied_wrenches: rows of the applied wrenches' table (after the events), e.g.
+            :meth:`poise.report.applied_wrenches.AppliedWrench.as_dict`; None or empty
+            leaves the section out.
     """
     page = render_report(
         title=title,
@@ -243,6 +261,7 @@ def write_report(
         scenario=scenario,
         events=events,
         summary=summary,
+        applied_wrenches=applied_wrenches,
     )
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)

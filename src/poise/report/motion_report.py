@@ -8,6 +8,11 @@ against friction and the joint torques against their limits;
 3-D timeline; :func:`analyze_motion_frames` runs the full static analysis
 (:func:`poise.balance.analyze.analyze`) at chosen times; and
 :func:`write_motion_report` writes it all into one ``report.html``.
+
+A record with external wrenches applied (a push, a panel's reaction on the palms,
+:mod:`poise.report.applied_wrenches`) adds their arrows to the 3-D view, a figure
+of their magnitudes and a table of their applications; a record without any
+gives the report it always gave.
 """
 
 from __future__ import annotations
@@ -25,8 +30,14 @@ from poise.contact.contact import Contact
 from poise.contact.stance import Stance
 from poise.errors import DataError, PoiseError
 from poise.model.mannequin import Mannequin
+from poise.report.applied_wrenches import compute_applied_samples, compute_applied_wrenches
 from poise.report.canvas import save_figure
-from poise.report.figure_time_series import plot_contact_forces, plot_joint_torques, plot_margins
+from poise.report.figure_time_series import (
+    plot_contact_forces,
+    plot_external_wrenches,
+    plot_joint_torques,
+    plot_margins,
+)
 from poise.report.figure_trajectory import plot_ground_trajectories
 from poise.report.html import write_report
 from poise.report.motion_measures import LOADED_FORCE, MotionMeasures, compute_motion_measures
@@ -59,6 +70,15 @@ def compute_scene_indices(times: np.ndarray, rate: float) -> np.ndarray:
     return np.unique(np.append(indices, len(times) - 1))
 
 
+def _applied_external_wrenches(record: TrajectoryRecord) -> dict[str, np.ndarray]:
+    """The record's external wrenches {frame: (n, 6)} of the frames applied at some sample."""
+    return {
+        frame: np.asarray(wrenches)
+        for frame, wrenches in record.external_wrenches.items()
+        if np.any(compute_applied_samples(wrenches))
+    }
+
+
 def build_motion_figures(
     mannequin: Mannequin,
     record: TrajectoryRecord,
@@ -66,7 +86,11 @@ def build_motion_figures(
     events: Sequence[Any],
     friction: Mapping[str, float],
 ) -> dict[str, Figure]:
-    """Return {name: figure}: ground paths, margins, contact forces, joint torques."""
+    """Return {name: figure}: ground paths, margins, contact forces, joint torques.
+
+    With external wrenches applied in the record, also ``external_wrenches``, their
+    magnitudes (after the contact forces).
+    """
     footprints = _footprints(mannequin, measures, record)
     figures = {
         "ground_trajectories": plot_ground_trajectories(
@@ -89,10 +113,13 @@ def build_motion_figures(
             measures.tangential_forces,
             {site: float(friction[site]) for site in measures.sites},
         ),
-        "joint_torques": plot_joint_torques(
-            record.time, record.torque, mannequin.torque_limits, mannequin.joint_names
-        ),
     }
+    applied = _applied_external_wrenches(record)
+    if applied:
+        figures["external_wrenches"] = plot_external_wrenches(record.time, applied)
+    figures["joint_torques"] = plot_joint_torques(
+        record.time, record.torque, mannequin.torque_limits, mannequin.joint_names
+    )
     return figures
 
 
@@ -120,9 +147,17 @@ def build_motion_scene(
 
     Each frame draws the sites loaded at that sample (normal force above
     :data:`~poise.report.motion_measures.LOADED_FORCE`): their surfaces, friction
-    cones and force arrows.
+    cones and force arrows. With external wrenches applied in the record, each frame
+    also draws those applied at its sample (``external_arrows``), and the first
+    sample of each application is a frame too, so that a push shorter than a frame
+    is never stepped over.
     """
     indices = compute_scene_indices(np.asarray(record.time), rate)
+    applied = _applied_external_wrenches(record)
+    for wrenches in applied.values():
+        samples = compute_applied_samples(wrenches)
+        starts = np.flatnonzero(samples & ~np.concatenate([[False], samples[:-1]]))
+        indices = np.union1d(indices, starts)
     zmp = np.asarray(record.zmp)
     # Only the sites that bear load at a frame are drawn there, with their cones: a
     # seat contact left behind (sit-to-stand) or a swing foot is no contact any more.
@@ -144,6 +179,11 @@ def build_motion_scene(
             for k in indices
         ],
         zmp=[zmp[k] if np.all(np.isfinite(zmp[k])) else None for k in indices],
+        external_wrenches=[
+            {frame: wrenches[k] for frame, wrenches in applied.items()} for k in indices
+        ]
+        if applied
+        else None,
     )
 
 
@@ -226,5 +266,11 @@ def write_motion_report(
         scenario=scenario,
         events=[event.as_dict() for event in result.events],
         summary=summary,
+        applied_wrenches=[
+            application.as_dict()
+            for application in compute_applied_wrenches(
+                record.time, _applied_external_wrenches(record)
+            )
+        ],
     )
     return written

@@ -26,6 +26,7 @@ COLORS: Final[Mapping[str, str]] = MappingProxyType(
         "equilibrium": "#d62728",
         "residual_ball": "#ff7f0e",
         "force": "#d62728",
+        "external_force": "#17becf",
         "friction_cone": "#f0c05a",
         "contact_surface": "#c44e52",
         "segment": "#c8b49a",

@@ -17,9 +17,12 @@ The description holds numbers and strings only (world frame, z up, metres):
 * ``frames``: per time ``time`` [s], ``poses`` (one ``[x, y, z, R row-major]``
   of 12 numbers per solid), ``com`` [m], ``zmp`` [m] or None, ``surfaces``,
   ``arrows``, ``cones`` (:mod:`poise.report.scene_contacts`) and
-  ``support_region`` (vertices (k, 3) on the ground) or None;
-* ``colors`` (:data:`poise.report.palette.COLORS`), ``bounds`` (centre and
-  radius [m] of a sphere around everything, for the camera).
+  ``support_region`` (vertices (k, 3) on the ground) or None; when external
+  wrenches are given, also ``external_arrows`` (the applied forces, same scale);
+* ``colors`` (:data:`poise.report.palette.COLORS`, ``external_force`` only in a
+  scene given external wrenches, so that a scene without them stays as it was),
+  ``bounds`` (centre and radius [m] of a sphere around the solids and the external
+  arrows' tails, for the camera).
 """
 
 from __future__ import annotations
@@ -34,7 +37,11 @@ from poise.errors import DataError, ShapeError
 from poise.model.mannequin import Mannequin
 from poise.report._arrays import as_matrix, as_times
 from poise.report.palette import COLORS
-from poise.report.scene_contacts import FORCE_SCALE, build_contact_elements
+from poise.report.scene_contacts import (
+    FORCE_SCALE,
+    build_contact_elements,
+    build_external_arrows,
+)
 
 __all__ = ["SCENE_FORMAT", "build_scene"]
 
@@ -128,6 +135,7 @@ def build_scene(
     zmp: Sequence[Any] | None = None,
     force_scale: float = FORCE_SCALE,
     ground_height: float = 0.0,
+    external_wrenches: Sequence[Mapping[str, Any]] | None = None,
 ) -> dict[str, Any]:
     """Return the scene description (module docstring) of ``mannequin`` at each q.
 
@@ -143,6 +151,9 @@ def build_scene(
         zmp: per frame a point (2,) or (3,) [m], or None.
         force_scale: arrow length per newton [m/N].
         ground_height: height of the ground plane [m].
+        external_wrenches: per frame {model frame: (f, τ) (6,) or f (3,) [N, N·m]}
+            applied to the body at the frame origin, world axes; drawn as arrows
+            ending there, scaled by ``force_scale`` (None: no ``external_arrows``).
     """
     qs = _configurations(mannequin, configurations)
     count = qs.shape[0]
@@ -154,6 +165,7 @@ def build_scene(
     wrenches = _per_frame("contact_wrenches", contact_wrenches, count)
     regions = _per_frame("support_regions", support_regions, count)
     zmps = _per_frame("zmp", zmp, count)
+    applied = _per_frame("external_wrenches", external_wrenches, count)
     model = mannequin.model
     data = mannequin.create_data()
     solids = _solids(mannequin)
@@ -185,6 +197,12 @@ def build_scene(
                 **elements,
             }
         )
+        if external_wrenches is not None:
+            arrows = build_external_arrows(mannequin, data, applied[index] or {}, force_scale)
+            # Their tails stand off the body (a panel's reaction above the hands): the
+            # camera frames them too.
+            positions.extend(arrow["origin"] for arrow in arrows)
+            frames[-1]["external_arrows"] = arrows
     cloud = np.array(positions)
     low, high = cloud.min(axis=0), cloud.max(axis=0)
     low[2] = min(low[2], ground_height)
@@ -193,7 +211,11 @@ def build_scene(
         "ground_height": float(ground_height),
         "solids": solids,
         "frames": frames,
-        "colors": dict(COLORS),
+        "colors": {
+            name: color
+            for name, color in COLORS.items()
+            if name != "external_force" or external_wrenches is not None
+        },
         "bounds": {
             "center": (0.5 * (low + high)).tolist(),
             "radius": float(0.5 * np.linalg.norm(high - low)) + 0.2,

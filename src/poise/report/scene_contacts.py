@@ -1,4 +1,4 @@
-r"""The contact part of a 3-D scene: surfaces, force arrows and friction cones.
+r"""The contact part of a 3-D scene: surfaces, force arrows, friction cones, applied forces.
 
 A contact wrench :math:`w = (f, \tau)` [N, N·m] given at the site origin
 :math:`o` (world axes) is drawn as an arrow from its centre of pressure on the
@@ -12,6 +12,13 @@ where the moment is parallel to :math:`n`, to :math:`p + \kappa f` with the scal
 :math:`\kappa` [m/N]. A force alone (3,) is drawn from :math:`o`. The friction cone
 of a site is drawn with its apex at :math:`o`, its axis along :math:`n` and its
 half-angle :math:`\arctan \mu` (eq. 3.14).
+
+An external wrench :math:`(f, \tau)` applied to the body at the origin :math:`o`
+of a model frame (a push on the thorax, a panel's reaction on a palm; world axes)
+is drawn as an arrow of the same scale that *ends* at :math:`o`, from
+:math:`o - \kappa f`: as a push is drawn, it comes from where the load comes
+from (the pusher behind the back, the panel above the hands) and stays off the
+body it loads. The moment is not drawn (the report's figure shows it).
 """
 
 from __future__ import annotations
@@ -25,12 +32,14 @@ import pinocchio as pin
 from poise.errors import DataError, ShapeError
 from poise.model.mannequin import Mannequin
 from poise.report._arrays import as_vector
+from poise.report.applied_wrenches import APPLIED_FORCE
 
 __all__ = [
     "CONE_HEIGHT",
     "FORCE_SCALE",
     "UNLOADED_NORMAL_FORCE",
     "build_contact_elements",
+    "build_external_arrows",
     "compute_site_cop",
 ]
 
@@ -46,14 +55,15 @@ def compute_site_cop(
     return np.asarray(origin + np.cross(normal, moment) / float(normal @ force))
 
 
-def _wrench(site: str, value: Any) -> tuple[np.ndarray, np.ndarray | None]:
+def _wrench(
+    site: str, value: Any, what: str = "contact wrench of site"
+) -> tuple[np.ndarray, np.ndarray | None]:
     size = int(np.size(value))
     if size not in (3, 6):
         raise ShapeError(
-            f"contact wrench of site {site!r} must have shape (6,) (f, τ) or (3,) f, "
-            f"got {np.shape(value)}"
+            f"{what} {site!r} must have shape (6,) (f, τ) or (3,) f, got {np.shape(value)}"
         )
-    vector = as_vector(f"contact wrench of site {site!r}", value, size)
+    vector = as_vector(f"{what} {site!r}", value, size)
     return vector[:3], (vector[3:] if size == 6 else None)
 
 
@@ -114,3 +124,41 @@ def build_contact_elements(
             }
         )
     return {"surfaces": surfaces, "arrows": arrows, "cones": cones}
+
+
+def build_external_arrows(
+    mannequin: Mannequin,
+    data: pin.Data,
+    wrenches: Mapping[str, Any],
+    force_scale: float,
+) -> list[dict[str, Any]]:
+    r"""Return the arrows of the external wrenches {frame: (6,) or (3,)} of one frame.
+
+    After frame kinematics in ``data``. An arrow is drawn only where the force is
+    applied (:math:`\|f\|` above :data:`~poise.report.applied_wrenches.APPLIED_FORCE`);
+    it ends at the frame's origin ``point`` (module docstring) and keeps the wrench
+    (``force``, ``torque``).
+    """
+    arrows: list[dict[str, Any]] = []
+    for frame, value in wrenches.items():
+        if not mannequin.model.existFrame(frame):
+            raise DataError(
+                f"external wrench on unknown frame {frame!r}; name a frame of model "
+                f"{mannequin.model.name!r} (a body or a site)"
+            )
+        force, moment = _wrench(frame, value, "external wrench of frame")
+        if float(np.linalg.norm(force)) <= APPLIED_FORCE:
+            continue
+        point = np.asarray(data.oMf[mannequin.frame_id(frame)].translation)
+        vector = force_scale * force
+        arrows.append(
+            {
+                "name": frame,
+                "origin": (point - vector).tolist(),
+                "vector": vector.tolist(),
+                "point": point.tolist(),
+                "force": force.tolist(),
+                "torque": (np.zeros(3) if moment is None else moment).tolist(),
+            }
+        )
+    return arrows

@@ -1,4 +1,4 @@
-"""HTML tables of a report: margins per analysis, events, versions.
+"""HTML tables of a report: margins per analysis, events, applied wrenches, versions.
 
 Every cell is escaped; numbers are printed with their unit (margins in mm, as a
 person reads them; event times in s, to the millisecond), booleans as yes/no.
@@ -11,8 +11,10 @@ from collections.abc import Mapping, Sequence
 from typing import Any, Final
 
 __all__ = [
+    "APPLIED_WRENCH_COLUMNS",
     "EVENT_TIME_DECIMALS",
     "MARGIN_COLUMNS",
+    "render_applied_wrenches_table",
     "render_events_table",
     "render_margins_table",
     "render_table",
@@ -31,6 +33,15 @@ MARGIN_COLUMNS: Final[tuple[tuple[str, str, float], ...]] = (
 
 EVENT_TIME_DECIMALS: Final[int] = 3  # [decimal places] of the events' times in s (1 ms)
 
+APPLIED_WRENCH_COLUMNS: Final[tuple[tuple[str, str], ...]] = (
+    ("frame", "frame"),
+    ("start", "first applied [s]"),
+    ("end", "last applied [s]"),
+    ("largest_force", "largest force [N]"),
+    ("largest_torque", "largest torque [N·m]"),
+)
+"""(row key, column heading) of the applied wrenches' table."""
+
 
 def _cell(value: Any, factor: float = 1.0) -> str:
     if isinstance(value, bool):
@@ -48,6 +59,12 @@ def _time_cell(value: Any) -> str:
     # One number of decimals down the column (0.559, 1.400), to the millisecond.
     if isinstance(value, (int, float)) and not isinstance(value, bool):
         return f"<td>{value:.{EVENT_TIME_DECIMALS}f}</td>"
+    return _cell(value)
+
+
+def _tenth_cell(value: Any) -> str:
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return f"<td>{value:.1f}</td>"
     return _cell(value)
 
 
@@ -91,6 +108,27 @@ def render_events_table(events: Sequence[Mapping[str, Any]]) -> str:
     ]
     headings = ["time [s]" if key == "time" else key for key in keys]
     return render_table(headings, rows, "events")
+
+
+def render_applied_wrenches_table(rows: Sequence[Mapping[str, Any]]) -> str:
+    """One row per application of an external wrench (``AppliedWrench.as_dict()``).
+
+    Times in s to the millisecond, force and torque magnitudes to a tenth.
+    """
+    cells = []
+    for row in rows:
+        cells.append(
+            [
+                _cell(row.get("frame")),
+                _time_cell(row.get("start")),
+                _time_cell(row.get("end")),
+                _tenth_cell(row.get("largest_force")),
+                _tenth_cell(row.get("largest_torque")),
+            ]
+        )
+    return render_table(
+        [heading for _, heading in APPLIED_WRENCH_COLUMNS], cells, "applied-wrenches"
+    )
 
 
 def render_versions_table(versions: Mapping[str, str]) -> str:

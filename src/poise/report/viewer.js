@@ -475,16 +475,21 @@
         overlay: true
       });
     });
-    frame.arrows.forEach(function (arrow) {
+    var drawArrow = function (arrow, color) {
       var length = norm(arrow.vector);
       if (length <= 0) return;
       var rotation = rotationAlong(arrow.vector), head = Math.min(0.3 * length, 0.05);
       var shaft = length - head, middle = translate(arrow.origin, rotation, [0, 0, shaft / 2]);
-      var color = self.color("force", 1);
       items.push({ mesh: meshes.cylinder, model: placement(middle, rotation, [ARROW_RADIUS, ARROW_RADIUS, shaft / 2]), color: color, overlay: true });
       var tip = translate(arrow.origin, rotation, [0, 0, length]);
       var reverse = rotationAlong([-arrow.vector[0], -arrow.vector[1], -arrow.vector[2]]);
       items.push({ mesh: meshes.cone, model: placement(tip, reverse, [2.5 * ARROW_RADIUS, 2.5 * ARROW_RADIUS, head]), color: color, overlay: true });
+    };
+    frame.arrows.forEach(function (arrow) { drawArrow(arrow, self.color("force", 1)); });
+    // The external wrenches applied to the body (a push, a panel's reaction), at the
+    // contact forces' scale; only a scene given them has the list and the colour.
+    (frame.external_arrows || []).forEach(function (arrow) {
+      drawArrow(arrow, self.color("external_force", 1));
     });
     var marker = function (point, name) {
       items.push({
