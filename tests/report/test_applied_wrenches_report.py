@@ -271,3 +271,11 @@ def test_a_page_without_a_scene_of_external_wrenches_has_no_such_legend(
     )
     assert "applied external forces" not in plain
     assert "applied external forces" in pushed
+
+
+def test_the_figure_is_a_public_name_of_the_report_layer() -> None:
+    """``poise.report.plot_external_wrenches`` is the figure, listed beside the other figures."""
+    import poise.report
+
+    assert "plot_external_wrenches" in poise.report.__all__
+    assert poise.report.plot_external_wrenches is plot_external_wrenches

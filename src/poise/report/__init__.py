@@ -6,7 +6,8 @@ does not load matplotlib):
 * figures, each returning a :class:`matplotlib.figure.Figure` of a fixed pixel
   size: :func:`plot_support_region`, :func:`plot_wrench_section`,
   :func:`plot_force_and_moment_sets`, :func:`plot_ground_trajectories`,
-  :func:`plot_margins`, :func:`plot_contact_forces`, :func:`plot_joint_torques`;
+  :func:`plot_margins`, :func:`plot_contact_forces`, :func:`plot_joint_torques`,
+  :func:`plot_external_wrenches`;
   :func:`save_figure` writes PNG and SVG;
 * :func:`compute_polytope_section` — a planar section of an H-form polytope or cone;
 * :func:`build_scene` — the JSON-ready 3-D scene of a mannequin along a motion;
@@ -27,6 +28,7 @@ _EXPORTS: dict[str, str] = {
     "plot_margins": "poise.report.figure_time_series",
     "plot_contact_forces": "poise.report.figure_time_series",
     "plot_joint_torques": "poise.report.figure_time_series",
+    "plot_external_wrenches": "poise.report.figure_time_series",
     "save_figure": "poise.report.canvas",
     "create_figure": "poise.report.canvas",
     "compute_polytope_section": "poise.report.section",
