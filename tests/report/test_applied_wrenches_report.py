@@ -279,3 +279,11 @@ def test_the_figure_is_a_public_name_of_the_report_layer() -> None:
 
     assert "plot_external_wrenches" in poise.report.__all__
     assert poise.report.plot_external_wrenches is plot_external_wrenches
+
+
+def test_a_wrench_on_an_unknown_frame_is_refused(mannequin: Mannequin) -> None:
+    """An external wrench must name a frame of the model; the message says which."""
+    with pytest.raises(DataError, match="unknown frame 'shoulder_blade'"):
+        build_scene(
+            mannequin, mannequin.posture("standing"), external_wrenches=[{"shoulder_blade": PUSH}]
+        )
