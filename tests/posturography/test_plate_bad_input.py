@@ -71,6 +71,57 @@ def test_a_complete_c3d_reads_all_its_samples(tmp_path: Path) -> None:
     assert recording.sample_count == 200
 
 
+PARAMETERS = 512  # [bytes], where the synthetic file's parameter section starts
+
+
+def _parameter_record(name: bytes, group_name: bytes = b"ANALOG") -> int:
+    """Return the offset in C3D_BYTES of the record of parameter ``group:name``."""
+    section = C3D_BYTES[PARAMETERS:DATA_START]
+    group = section.index(group_name) - 2  # its record: length, id, name
+    group_id = 256 - section[group + 1]  # stored negative
+    position = 0
+    while True:
+        position = section.index(name, position + 1)
+        start = position - 2
+        if section[start] & 0x7F == len(name) and section[start + 1] == group_id:
+            return PARAMETERS + start
+
+
+def _damaged(tmp_path: Path, changes: dict[int, int]) -> Path:
+    data = bytearray(C3D_BYTES)
+    for offset, value in changes.items():
+        data[offset] = value
+    path = tmp_path / "damaged.c3d"
+    path.write_bytes(bytes(data))
+    return path
+
+
+def test_a_c3d_without_analog_offset_is_refused_not_a_crash(tmp_path: Path) -> None:
+    """A damaged ANALOG:OFFSET name, or its group id, once killed Python inside ezc3d."""
+    record = _parameter_record(b"OFFSET")
+    for changes in ({record + 4: ord("$")}, {record + 1: 99}):
+        with pytest.raises(DataError, match=r"holds analog samples but no ANALOG:OFFSET"):
+            read_c3d_force_plates(_damaged(tmp_path, changes))
+    scale = _parameter_record(b"SCALE")
+    with pytest.raises(DataError, match=r"no ANALOG:SCALE parameter"):
+        read_c3d_force_plates(_damaged(tmp_path, {scale + 2: ord("Q")}))
+
+
+def test_a_c3d_whose_records_leave_their_section_is_refused(tmp_path: Path) -> None:
+    """A pointer past the section, a type or a dimension count out of range is named."""
+    record = _parameter_record(b"SCALE")
+    pointer, body = record + 2 + 5, record + 2 + 5 + 2  # after the name "SCALE"
+    cases = {
+        "points to byte": {pointer: 0xFF, pointer + 1: 0x7F},
+        "has type 3": {body: 3},
+        "has 9 dimensions": {body + 1: 9},
+    }
+    for message, changes in cases.items():
+        with pytest.raises(DataError, match=rf"parameter record at byte \d+ .*{message}"):
+            read_c3d_force_plates(_damaged(tmp_path, changes))
+    assert len(read_c3d_force_plates(_damaged(tmp_path, {}))) == 1
+
+
 def _export(tmp_path: Path, lines: list[str], name: str = "plate.csv") -> Path:
     path = tmp_path / name
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")

@@ -42,6 +42,7 @@ from typing import Any
 import numpy as np
 
 from poise.errors import DataError
+from poise.posturography.c3d_records import check_parameter_records
 from poise.posturography.recording import ForcePlateRecording, compute_plate_axes_from_corners
 from poise.posturography.units import force_factor, length_factor, moment_factor
 
@@ -96,6 +97,7 @@ def _open(path: Path) -> Any:
     if not path.is_file():
         raise DataError(f"C3D file {str(path)!r} does not exist; check the path")
     _check_complete(path)
+    check_parameter_records(path)  # a damaged record chain can crash ezc3d
     try:
         return ezc3d.c3d(str(path))
     except Exception as error:  # ezc3d raises bare RuntimeError/IOError on bad files
