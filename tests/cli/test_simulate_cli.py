@@ -78,7 +78,13 @@ def test_a_scenario_file_with_a_recovery_section_reports_the_impulse_bracket(cap
     path = tmp_path / "push.yaml"
     path.write_text(PUSH_FILE, encoding="utf-8")
     assert main(["simulate", str(path), "--json"]) == 0
-    summary = json.loads(capsys.readouterr().out)
+    captured = capsys.readouterr()
+    summary = json.loads(captured.out)
+    # The file's window after the push is short: one line of the command's own says so.
+    assert captured.err.startswith(
+        "poise simulate: warning: the run observes 0.60 s after the push, less than the 1.09 s"
+    )
+    assert "UserWarning" not in captured.err
     assert set(summary) == {*SUMMARY_KEYS, "push_recovery"}
     assert summary["engine"] == "pinocchio"
     bracket = summary["push_recovery"]

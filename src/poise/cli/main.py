@@ -11,7 +11,9 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+import warnings
 from collections.abc import Sequence
+from typing import Any, TextIO
 
 from poise import __version__
 from poise.errors import PoiseError
@@ -33,6 +35,27 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _warning_printer(command: str) -> Any:
+    """Return a ``warnings.showwarning`` that prints one line, ``poise CMD: warning: …``.
+
+    A library warning (a push-recovery window too short to judge, say) reaches the
+    user as a line of the command's own, not as Python's ``file:line: UserWarning``.
+    """
+
+    def show(
+        message: Warning | str,
+        category: type[Warning],
+        filename: str,
+        lineno: int,
+        file: TextIO | None = None,
+        line: str | None = None,
+    ) -> None:
+        del category, filename, lineno, line
+        print(f"poise {command}: warning: {message}", file=file or sys.stderr)
+
+    return show
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``poise`` command; return its exit status (0 success, 2 bad input).
 
@@ -47,7 +70,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("poise: error: a COMMAND is required; see the list above", file=sys.stderr)
         return 2
     try:
-        return int(args.func(args))
+        with warnings.catch_warnings():
+            warnings.showwarning = _warning_printer(str(args.command))
+            return int(args.func(args))
     except PoiseError as error:
         print(f"poise {args.command}: error: {error}", file=sys.stderr)
         return 2
