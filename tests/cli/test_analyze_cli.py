@@ -51,6 +51,20 @@ def test_the_summary_says_the_verdict_and_the_figure_is_written(
     assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_the_summary_spells_the_points_as_the_field_does(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """CoP, ZMP and XCoM are printed under their usual names, with the report's values."""
+    assert main(["analyze", "mannequin_standing", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert main(["analyze", "mannequin_standing"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    for key, label in (("cop", "CoP"), ("zmp", "ZMP"), ("xcom", "XCoM")):
+        x, y, z = (round(value, 4) + 0.0 for value in report[key])  # no "-0.0000"
+        assert f"{label}: ({x:.4f}, {y:.4f}, {z:.4f}) m" in lines
+    assert not [line for line in lines if line.startswith(("COP", "XCOM"))]
+
+
 def test_a_leaning_box_is_reported_not_balanced(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:

@@ -213,7 +213,7 @@ def test_a_zero_margin_is_printed_without_a_minus_sign(capsys, tmp_path: Path) -
     lines = capsys.readouterr().out.splitlines()
     assert "CoM margin: +0.0000 m (positive inside)" in lines
     assert "body: 10.000 kg, CoM (0.0000, 0.0000, 1.0000) m" in lines
-    assert "COP: (0.0000, 0.0000, 0.0000) m" in lines
+    assert "CoP: (0.0000, 0.0000, 0.0000) m" in lines
 
 
 def test_no_command_is_a_usage_error(capsys) -> None:

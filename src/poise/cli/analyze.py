@@ -76,10 +76,10 @@ def _print_summary(report: BalanceReport, source: Path) -> None:
         print(
             f"energy margin: {_shown(report.energy_margin, 5):+.5f} m (potential energy / weight)"
         )
-    for name in ("cop", "zmp", "fri", "xcom"):
+    for name, label in (("cop", "CoP"), ("zmp", "ZMP"), ("fri", "FRI"), ("xcom", "XCoM")):
         value = getattr(report, name)
         if value is not None:
-            print(f"{name.upper()}: {_format_point(value)}")
+            print(f"{label}: {_format_point(value)}")
     if report.fri_margin is not None:
         print(f"FRI margin: {_shown(report.fri_margin, 4):+.4f} m")
     if report.margin_of_stability is not None:
