@@ -197,3 +197,59 @@ def test_margin_of_stability_agrees_with_the_simulator(mannequin: Mannequin) -> 
     measures = compute_motion_measures(mannequin, result.record)
     assert np.all(np.isfinite(result.record.xcom_margin))
     np.testing.assert_allclose(measures.margin_of_stability, result.record.xcom_margin, atol=1e-9)
+
+
+@pytest.fixture(scope="module")
+def seated() -> Any:
+    """A few steps of seated_work: seat, thighs and soles loaded, not coplanar."""
+    from poise.scenario.simulation import run_scenario
+
+    return run_scenario("seated_work", duration=0.02)
+
+
+def _simulator_friction(seated: Any) -> dict[str, float]:
+    """The μ of the simulator's own contacts, which the record's com_margin is measured with."""
+    return {
+        str(contact.name): float(contact.mu)
+        for contact in seated.plan.build_setup().controller.active_contacts()
+    }
+
+
+def test_seated_margin_of_stability_is_to_the_record_static_com_region(seated: Any) -> None:
+    """Seated (contacts not coplanar), a still XCoM's margin is the record's CoM margin."""
+    import dataclasses
+
+    record = seated.result.record
+    friction = _simulator_friction(seated)
+    still = dataclasses.replace(record, velocity=np.zeros_like(record.velocity))
+    mannequin = seated.plan.built.mannequin
+    measures = compute_motion_measures(mannequin, still, tuple(friction), friction=friction)
+    assert np.all(np.isfinite(record.com_margin))
+    np.testing.assert_allclose(measures.margin_of_stability, record.com_margin, atol=1e-9)
+    np.testing.assert_allclose(measures.com_margin, record.com_margin, atol=1e-9)
+
+
+def test_seated_margin_of_stability_without_friction_is_nan_and_warns(seated: Any) -> None:
+    """Seated, without μ the margin of stability is NaN with a warning, never to the hull."""
+    with pytest.warns(UserWarning, match="static CoM region"):
+        measures = compute_motion_measures(seated.plan.built.mannequin, seated.result.record)
+    assert np.all(np.isnan(measures.margin_of_stability))
+
+
+def test_seated_report_says_when_its_region_is_not_the_record_s(
+    seated: Any, tmp_path: Path
+) -> None:
+    """The margins row says so when the given μ makes a region other than the simulator's."""
+    from poise.report.motion_report import write_motion_report
+
+    mannequin = seated.plan.built.mannequin
+    matching = _simulator_friction(seated)
+    other = {site: 0.5 * mu for site, mu in matching.items()}
+    pages = {
+        label: write_motion_report(tmp_path / f"{label}.html", mannequin, seated.result, friction)[
+            "report"
+        ].read_text(encoding="utf-8")
+        for label, friction in (("matching", matching), ("other", other))
+    }
+    assert "off the record" not in pages["matching"]
+    assert "off the record" in pages["other"]

@@ -47,6 +47,7 @@ from poise.simulate.simulator import SimulationResult
 
 __all__ = [
     "COM_MARGIN_LABEL",
+    "REGION_AGREEMENT",
     "SCENE_RATE",
     "analyze_motion_frames",
     "build_motion_figures",
@@ -58,7 +59,11 @@ __all__ = [
 SCENE_RATE: Final[float] = 25.0  # [frame/s] of the 3-D timeline
 COM_MARGIN_LABEL: Final[str] = "CoM margin (support polygon, or static CoM region)"
 """The record's CoM margin is to the support polygon of coplanar contacts, and to the
-static CoM region when they are not (seated on a chair, a hand on a wall)."""
+static CoM region when they are not (seated on a chair, a hand on a wall); the
+margin of stability beside it is measured to the same region
+(:mod:`poise.report.motion_measures`)."""
+REGION_AGREEMENT: Final[float] = 1e-6  # [m] the report's CoM margin off the record's by more
+"""says that the report's region is not the record's (a μ other than the simulator's)."""
 
 
 def compute_scene_indices(times: np.ndarray, rate: float) -> np.ndarray:
@@ -221,6 +226,29 @@ def analyze_motion_frames(
     return analyses
 
 
+def _region_disagreement(record: TrajectoryRecord, measures: MotionMeasures) -> str:
+    """``""``, or a clause saying how far the CoM margin to the report's region is off the record's.
+
+    The table's margins are the record's CoM margin and the margin of stability to the
+    region the report builds from the loaded contacts and ``friction``; where that
+    region is not the simulator's (another μ, a contact the simulator counted that
+    carries at most :data:`~poise.report.motion_measures.LOADED_FORCE`), the report's
+    own CoM margin is off the record's, and the clause says so.
+    """
+    recorded, own = np.asarray(record.com_margin), measures.com_margin
+    both = np.isfinite(recorded) & np.isfinite(own)
+    if not np.any(both):
+        return ""
+    gap = float(np.max(np.abs(own[both] - recorded[both])))  # [m]
+    if gap <= REGION_AGREEMENT:
+        return ""
+    return (
+        "; the margin of stability is measured to the region of the loaded contacts with "
+        f"the given friction, whose CoM margin is up to {1e3 * gap:.1f} mm off the "
+        "record's: the simulator's contacts had another μ, or other contacts supported"
+    )
+
+
 def write_motion_report(
     path: str | Path,
     mannequin: Mannequin,
@@ -240,7 +268,7 @@ def write_motion_report(
     table (e.g. the initial static analysis and :func:`analyze_motion_frames`).
     """
     record = result.record
-    measures = compute_motion_measures(mannequin, record, tuple(friction))
+    measures = compute_motion_measures(mannequin, record, tuple(friction), friction=friction)
     figures = dict(extra_figures or {})
     figures.update(build_motion_figures(mannequin, record, measures, result.events, friction))
     written: dict[str, Path] = {}
@@ -254,7 +282,8 @@ def write_motion_report(
         "margin_of_stability": float(np.nanmin(measures.margin_of_stability))
         if np.any(np.isfinite(measures.margin_of_stability))
         else None,
-        "reason": f"least over {record.samples} samples, {result.duration:.2f} s simulated",
+        "reason": f"least over {record.samples} samples, {result.duration:.2f} s simulated"
+        + _region_disagreement(record, measures),
     }
     table = {**(analyses or {}), "motion (least margins)": motion_row}
     written["report"] = write_report(
