@@ -579,9 +579,17 @@ def test_every_documented_command_is_known() -> None:
         assert command.argv is not None or command.reason
 
 
-@pytest.mark.parametrize(
-    "command", sorted({command for _, command in _shell_commands()} | set(INLINE_RUNS))
-)
+def _runnable_commands() -> list[str]:
+    """Return the documented commands that are run (those left out carry their reason)."""
+    documented = {command for _, command in _shell_commands()} | set(INLINE_RUNS)
+    return sorted(
+        command
+        for command in documented
+        if (COMMANDS.get(command) or INLINE_RUNS[command]).argv is not None
+    )
+
+
+@pytest.mark.parametrize("command", _runnable_commands())
 def test_documented_command_runs_and_prints_what_the_page_says(
     command: str,
     tmp_path: Path,
@@ -590,8 +598,7 @@ def test_documented_command_runs_and_prints_what_the_page_says(
 ) -> None:
     """A documented command exits 0 and prints and writes what its page says."""
     how = COMMANDS.get(command) or INLINE_RUNS[command]
-    if how.argv is None:
-        pytest.skip(how.reason)
+    assert how.argv is not None
     monkeypatch.chdir(tmp_path)
     if "FILE.c3d" in how.argv:
         _c3d_recording(tmp_path)

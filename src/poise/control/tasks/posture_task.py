@@ -62,17 +62,8 @@ class PostureTask(Task):
 
     def _selection_matrix(self, state: RobotState) -> np.ndarray:
         model = state.model
-        if self.target_configuration.shape != (model.nq,):
-            raise ShapeError(
-                f"target_configuration must have shape ({model.nq},), got "
-                f"{self.target_configuration.shape}"
-            )
+        self.check_model(model)  # set_target may have changed q* since the task was added
         actuated = model.nv - FREE_FLYER_VELOCITY_SIZE
-        if self.joint_weights is not None and self.joint_weights.shape != (actuated,):
-            raise ShapeError(
-                f"joint_weights must have shape ({actuated},), one per actuated velocity "
-                f"coordinate, got {self.joint_weights.shape}"
-            )
         if self._selection is None or self._selection.shape[1] != model.nv:
             selection = np.zeros((actuated, model.nv))
             selection[:, FREE_FLYER_VELOCITY_SIZE:] = np.eye(actuated)
