@@ -30,8 +30,8 @@ from poise.report.scene_contacts import FORCE_SCALE
 from poise.simulate.record import TrajectoryRecord
 from poise.simulate.simulator import SimulationResult, SimulationTiming
 
-SAMPLES = 5
-SPEED = 0.2  # [m/s] of the root along x
+from .hand_records import SAMPLES, sliding_record
+
 FRICTION = {"l_sole": 0.5, "r_sole": 0.5}
 PUSH = np.array([300.0, 0.0, 0.0, 0.0, 0.0, 0.0])  # on the thorax at samples 1 and 2 [N, N·m]
 PANEL = np.array([0.0, 0.0, -315.0, 1.0, -2.0, 2.0])  # on the left palm from sample 1
@@ -46,36 +46,9 @@ def mannequin() -> Mannequin:
 
 def _record(
     mannequin: Mannequin, external: dict[str, np.ndarray] | None = None, moving: bool = False
-) -> Any:
+) -> TrajectoryRecord:
     """The standing mannequin (its root sliding forward if ``moving``); the left sole unloads."""
-    standing = mannequin.posture("standing")
-    time = np.linspace(0.0, 0.4, SAMPLES)
-    configuration = np.tile(standing, (SAMPLES, 1))
-    if moving:
-        configuration[:, 0] = SPEED * time
-    velocity = np.zeros((SAMPLES, mannequin.nv))
-    velocity[:, 0] = SPEED
-    data = mannequin.create_data()
-    com = np.array([pin.centerOfMass(mannequin.model, data, q) for q in configuration])
-    weight = 75.0 * STANDARD_GRAVITY
-    left = np.tile([30.0, 40.0, 0.5 * weight, 0.0, 0.0, 0.0], (SAMPLES, 1))
-    right = np.tile([0.0, 0.0, 0.5 * weight, 0.0, 0.0, 0.0], (SAMPLES, 1))
-    left[-1] = 0.0
-    right[-1, 2] = weight
-    nan = np.full((SAMPLES, 3), np.nan)
-    return TrajectoryRecord(
-        time=time,
-        configuration=configuration,
-        velocity=velocity,
-        torque=np.zeros((SAMPLES, mannequin.nv - 6)),
-        contact_wrenches={"l_sole": left, "r_sole": right},
-        com=com,
-        cop=nan,
-        zmp=nan,
-        com_margin=np.full(SAMPLES, 0.05),
-        qp_status=("solved",) * SAMPLES,
-        external_wrenches=external or {},
-    )
+    return sliding_record(mannequin, external, moving=moving)
 
 
 def _pushed(mannequin: Mannequin) -> TrajectoryRecord:

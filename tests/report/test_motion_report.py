@@ -22,8 +22,7 @@ from poise.report.motion_report import (
 )
 from poise.simulate.record import TrajectoryRecord
 
-SAMPLES = 5
-SPEED = 0.2  # [m/s] of the root along x
+from .hand_records import SAMPLES, SPEED, sliding_record
 
 
 @pytest.fixture(scope="module")
@@ -33,32 +32,8 @@ def mannequin() -> Mannequin:
 
 @pytest.fixture(scope="module")
 def record(mannequin: Mannequin) -> TrajectoryRecord:
-    """The standing mannequin sliding its root forward; the left sole unloads at the end."""
-    standing = mannequin.posture("standing")
-    time = np.linspace(0.0, 0.4, SAMPLES)
-    configuration = np.tile(standing, (SAMPLES, 1))
-    velocity = np.zeros((SAMPLES, mannequin.nv))
-    velocity[:, 0] = SPEED  # free-flyer linear velocity, local axes = world for identity
-    data = mannequin.create_data()
-    com = np.array([pin.centerOfMass(mannequin.model, data, q) for q in configuration])
-    weight = 75.0 * STANDARD_GRAVITY
-    left = np.tile([30.0, 40.0, 0.5 * weight, 0.0, 0.0, 0.0], (SAMPLES, 1))
-    right = np.tile([0.0, 0.0, 0.5 * weight, 0.0, 0.0, 0.0], (SAMPLES, 1))
-    left[-1] = 0.0
-    right[-1, 2] = weight
-    nan = np.full((SAMPLES, 3), np.nan)
-    return TrajectoryRecord(
-        time=time,
-        configuration=configuration,
-        velocity=velocity,
-        torque=np.zeros((SAMPLES, mannequin.nv - 6)),
-        contact_wrenches={"l_sole": left, "r_sole": right},
-        com=com,
-        cop=nan,
-        zmp=nan,
-        com_margin=np.full(SAMPLES, 0.05),
-        qp_status=("solved",) * SAMPLES,
-    )
+    """The standing mannequin, its root's velocity forward; the left sole unloads at the end."""
+    return sliding_record(mannequin)
 
 
 def _sole_corners(mannequin: Mannequin, q: np.ndarray, site: str) -> np.ndarray:
