@@ -29,11 +29,7 @@ import pinocchio as pin
 from poise.errors import ModelError, ShapeError
 from poise.model.configuration import check_unit_quaternions
 
-__all__ = [
-    "FREE_FLYER_VELOCITY_SIZE",
-    "RobotState",
-    "check_free_flyer_model",
-]
+__all__ = ["FREE_FLYER_VELOCITY_SIZE", "RobotState", "check_free_flyer_model"]
 
 FREE_FLYER_VELOCITY_SIZE: Final[int] = 6
 """Number of unactuated velocity coordinates of the floating root."""
