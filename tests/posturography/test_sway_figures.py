@@ -5,23 +5,16 @@ from __future__ import annotations
 import io
 
 import numpy as np
-import pytest
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from PIL import Image
 
-from poise.posturography import EXAMPLE_RECORDING, SwayAnalysis, compute_cop, compute_sway_analysis
+from poise.posturography import SwayAnalysis
 from poise.posturography.figures import (
     FIGURE_NAMES,
     MILLIMETRES_PER_METRE,
     build_statokinesigram_figure,
     render_sway_figures,
 )
-from poise.posturography.text_export import read_text_export
-
-
-@pytest.fixture(scope="module")
-def example_analysis() -> SwayAnalysis:
-    return compute_sway_analysis(compute_cop(read_text_export(EXAMPLE_RECORDING)))
 
 
 def test_statokinesigram_legend_hides_no_point_of_the_path(

@@ -5,9 +5,7 @@ from __future__ import annotations
 import math
 import re
 
-import pytest
-
-from poise.posturography import EXAMPLE_RECORDING, SwayAnalysis, compute_cop, compute_sway_analysis
+from poise.posturography import SwayAnalysis
 from poise.posturography.sway import SwayMeasure
 from poise.posturography.sway_report import (
     DISPLAY_UNITS,
@@ -15,12 +13,6 @@ from poise.posturography.sway_report import (
     describe_plates,
     format_display_value,
 )
-from poise.posturography.text_export import read_text_export
-
-
-@pytest.fixture(scope="module")
-def example_analysis() -> SwayAnalysis:
-    return compute_sway_analysis(compute_cop(read_text_export(EXAMPLE_RECORDING)))
 
 
 def _tables(page: str) -> dict[str, dict[str, str]]:

@@ -8,6 +8,7 @@ import pinocchio as pin
 from poise.conventions import STANDARD_GRAVITY
 from poise.model.mannequin import Mannequin
 from poise.simulate.record import TrajectoryRecord
+from poise.simulate.simulator import SimulationResult, SimulationTiming
 
 SAMPLES = 5
 SPEED = 0.2  # [m/s] of the root along x
@@ -49,4 +50,17 @@ def sliding_record(
         com_margin=np.full(SAMPLES, 0.05),
         qp_status=("solved",) * SAMPLES,
         external_wrenches=external or {},
+    )
+
+
+def simulation_result(record: TrajectoryRecord) -> SimulationResult:
+    """Wrap ``record`` as the result of a 0.4 s ideal run without events."""
+    return SimulationResult(
+        engine="ideal",
+        duration=0.4,
+        record=record,
+        events=(),
+        qp_failures=0,
+        max_slip=0.0,
+        timing=SimulationTiming(0.1, 0.2, 5.0),
     )

@@ -28,9 +28,9 @@ from poise.report.palette import COLORS
 from poise.report.scene import build_scene
 from poise.report.scene_contacts import FORCE_SCALE
 from poise.simulate.record import TrajectoryRecord
-from poise.simulate.simulator import SimulationResult, SimulationTiming
+from poise.simulate.simulator import SimulationResult
 
-from .hand_records import SAMPLES, sliding_record
+from .hand_records import SAMPLES, simulation_result, sliding_record
 
 FRICTION = {"l_sole": 0.5, "r_sole": 0.5}
 PUSH = np.array([300.0, 0.0, 0.0, 0.0, 0.0, 0.0])  # on the thorax at samples 1 and 2 [N, N·m]
@@ -72,15 +72,7 @@ def _frame_origin(mannequin: Mannequin, q: np.ndarray, frame: str) -> np.ndarray
 
 
 def _result(record: TrajectoryRecord) -> SimulationResult:
-    return SimulationResult(
-        engine="ideal",
-        duration=0.4,
-        record=record,
-        events=(),
-        qp_failures=0,
-        max_slip=0.0,
-        timing=SimulationTiming(0.1, 0.2, 5.0),
-    )
+    return simulation_result(record)
 
 
 def test_arrows_end_at_the_frame_origins_at_the_contact_forces_scale(

@@ -22,7 +22,7 @@ from poise.report.motion_report import (
 )
 from poise.simulate.record import TrajectoryRecord
 
-from .hand_records import SAMPLES, SPEED, sliding_record
+from .hand_records import SAMPLES, SPEED, simulation_result, sliding_record
 
 
 @pytest.fixture(scope="module")
@@ -141,17 +141,8 @@ def test_motion_report_is_written(
 ) -> None:
     """A motion report page is written with the figures and the least-margin row."""
     from poise.report.motion_report import write_motion_report
-    from poise.simulate.simulator import SimulationResult, SimulationTiming
 
-    result = SimulationResult(
-        engine="ideal",
-        duration=0.4,
-        record=record,
-        events=(),
-        qp_failures=0,
-        max_slip=0.0,
-        timing=SimulationTiming(0.1, 0.2, 5.0),
-    )
+    result = simulation_result(record)
     written = write_motion_report(
         tmp_path / "motion.html", mannequin, result, {"l_sole": 0.5, "r_sole": 0.5}
     )
