@@ -22,6 +22,7 @@ SUMMARY_KEYS = {
     "duration",
     "tasks",
     "min_com_margin",
+    "min_xcom_margin",
     "max_slip",
     "events",
     "qp_failures",

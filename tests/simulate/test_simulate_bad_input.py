@@ -282,6 +282,8 @@ def test_the_summary_of_a_fall_is_strict_json() -> None:
     summary = falling.summary()
     assert math.isnan(falling.min_com_margin)
     assert summary["min_com_margin"] is None
+    assert math.isnan(falling.min_xcom_margin)
+    assert summary["min_xcom_margin"] is None
     json.dumps(summary, allow_nan=False)  # raises ValueError on any NaN or inf
 
 

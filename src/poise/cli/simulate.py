@@ -101,6 +101,7 @@ def run(args: argparse.Namespace) -> int:
             largest = result.max_task_errors.get(name, float("nan"))
             print(f"  {name}: final error {np.linalg.norm(error):.3g}, max {largest:.3g}")
     print(f"  least CoM margin {1e3 * result.min_com_margin:.1f} mm")
+    print(f"  least margin of stability (XCoM) {1e3 * result.min_xcom_margin:.1f} mm")
     print(f"  largest slip {1e3 * result.max_slip:.3f} mm, {result.qp_failures} relaxed QP step(s)")
     for event in result.events:
         print(f"  event at {event.time:.3f} s: {event.kind} ({event.detail})")

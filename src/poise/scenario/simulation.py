@@ -302,6 +302,15 @@ def _site_contacts(built: BuiltScenario) -> tuple[list[Contact], list[str]]:
     return contacts, sites
 
 
+def _site_frictions(built: BuiltScenario) -> dict[str, float]:
+    """The file's μ of each site contact, which a motion builder takes per site."""
+    return {
+        str(description.site): float(contact.mu)
+        for description, contact in zip(built.scenario.contacts, built.stance.contacts, strict=True)
+        if description.type == "site"
+    }
+
+
 def _ground(built: BuiltScenario) -> tuple[Plane, ...]:
     mus = [float(contact.mu) for contact in built.stance.contacts]
     return (ground_plane(min(mus)),)
@@ -415,12 +424,16 @@ def _plan_simulation(
         builder = _motion_builder(str(motion))
 
         planned = float(parsed.sections.get("duration", total))
+        frictions = _site_frictions(built)
 
         def build_motion() -> MotionSetup:
             # The builder plans the whole motion; a shorter run simulates its start.
-            return builder(mannequin, duration=max(planned, total))
+            return builder(mannequin, duration=max(planned, total), friction=frictions)
 
-        sample = build_motion()
+        try:
+            sample = build_motion()
+        except ShapeError as error:
+            raise ScenarioError(f"motion {str(motion)!r} with these contacts: {error}") from error
         return SimulationPlan(
             built,
             build_motion,

@@ -91,13 +91,41 @@ def check_positive(**values: float) -> None:
             raise ShapeError(f"{name} must be a positive number, got {value!r}")
 
 
-def check_friction(friction: float) -> None:
+def check_friction(friction: float, name: str = "friction") -> None:
     """Raise :class:`ShapeError` unless ``friction`` is a finite Coulomb coefficient ≥ 0."""
     if not (isinstance(friction, (int, float)) and np.isfinite(friction) and friction >= 0.0):
         raise ShapeError(
-            f"friction must be a finite Coulomb coefficient >= 0 [-], got {friction!r}; "
+            f"{name} must be a finite Coulomb coefficient >= 0 [-], got {friction!r}; "
             f"give e.g. {DEFAULT_FRICTION} (shoe on a dry floor)"
         )
+
+
+def compute_site_frictions(
+    friction: float | Mapping[str, float], sites: Iterable[str]
+) -> dict[str, float]:
+    """Return the Coulomb coefficient [-] of each of ``sites``.
+
+    ``friction`` is one coefficient for every site, or a mapping site → μ (as a
+    scenario file gives them, e.g. shoes on the floor 0.7 and clothes on the seat
+    0.6); sites the mapping leaves out take :data:`DEFAULT_FRICTION`. A site the
+    motion has no contact at is an error, so that a misspelt name is not ignored.
+    """
+    names = tuple(sites)
+    if isinstance(friction, Mapping):
+        unknown = sorted(str(site) for site in friction if site not in names)
+        if unknown:
+            raise ShapeError(
+                f"friction names sites {unknown} where this motion has no contact; "
+                f"its contact sites are {list(names)}"
+            )
+        values = {site: friction.get(site, DEFAULT_FRICTION) for site in names}
+    else:
+        values = dict.fromkeys(names, friction)
+    for site, value in values.items():
+        check_friction(
+            value, "friction" if not isinstance(friction, Mapping) else f"friction[{site!r}]"
+        )
+    return {site: float(value) for site, value in values.items()}
 
 
 def _standing(mannequin: Any, friction: float) -> tuple[np.ndarray, list[Contact], pin.Data]:

@@ -9,7 +9,9 @@ force, or a body in free fall); ``com_margin`` (n,) [m], positive inside the
 support polygon (the static CoM region when the contacts are not coplanar);
 ``xcom_margin`` (n,) [m] (``nan`` when not given), Hof's margin of stability of the extrapolated CoM
 :math:`c + \dot c/\omega_0`, :math:`\omega_0 = \sqrt{g/h}` with :math:`h` the CoM
-height above the lowest contact (``nan`` without a support polygon);
+height above the lowest contact, the signed distance to the support polygon (to the
+static CoM region, as ``com_margin``, when the contacts are not coplanar; ``nan``
+when neither can be computed);
 ``qp_status`` (n,) ``"solved"`` or ``"relaxed"``; per frame that an external
 wrench was applied to (``simulate(…, external_wrenches=)``: a push, a panel's
 reaction on the palms), ``external_wrenches[frame]`` (n, 6) ``(f, τ)`` [N, N·m]

@@ -31,7 +31,7 @@ forces (level 2). Seat and feet contacts hold throughout.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Final
 
@@ -57,8 +57,8 @@ from poise.simulate.motions import (
     FOOT_SITES,
     MotionSetup,
     check_contact_sites,
-    check_friction,
     check_positive,
+    compute_site_frictions,
 )
 from poise.simulate.sit_to_stand import (
     SEAT_HALF_EXTENTS,
@@ -167,19 +167,22 @@ def build_seated_work(
     ramp_time: float = 0.3,
     reach_time: float = 1.5,
     duration: float = 4.0,
-    friction: float = DEFAULT_FRICTION,
+    friction: float | Mapping[str, float] = DEFAULT_FRICTION,
     settings: ControllerSettings | None = None,
 ) -> MotionSetup:
     """Return the seated-work setup of Fig. 3.10 (see the module docstring).
 
     Lengths in [m] (``reach`` is (forward, lateral) from the working shoulder),
     times in [s], ``lean_force`` in [N]. ``targets`` holds ``"reaching_hand"``
-    and ``"table_hand"`` (the palm's spot on the table top). ``settings=None``
-    uses DAQP (:data:`~poise.simulate.sit_to_stand.SEATED_SOLVER`).
+    and ``"table_hand"`` (the palm's spot on the table top). ``friction`` [-] is one
+    Coulomb coefficient for every contact or a mapping site → μ
+    (:func:`~poise.simulate.motions.compute_site_frictions`); the engines' floor, seat
+    and table take the smallest μ of the sites on them. ``settings=None`` uses DAQP
+    (:data:`~poise.simulate.sit_to_stand.SEATED_SOLVER`).
     """
     sites = mannequin.contact_sites
     check_contact_sites(mannequin, (*FOOT_SITES, *SEAT_SITES, TABLE_HAND, REACHING_HAND))
-    check_friction(friction)
+    mus = compute_site_frictions(friction, (*FOOT_SITES, *SEAT_SITES, TABLE_HAND))
     reach_vector = np.asarray(reach, dtype=float)
     if reach_vector.shape != (2,) or not np.all(np.isfinite(reach_vector)):
         raise ShapeError(
@@ -243,8 +246,8 @@ def build_seated_work(
         name="reaching_hand",
         stiffness=HAND_STIFFNESS,
     )
-    contacts = [Contact.at_site(mannequin, name, friction) for name in (*FOOT_SITES, *SEAT_SITES)]
-    palm_contact = Contact.at_site(mannequin, TABLE_HAND, friction)
+    contacts = [Contact.at_site(mannequin, name, mus[name]) for name in (*FOOT_SITES, *SEAT_SITES)]
+    palm_contact = Contact.at_site(mannequin, TABLE_HAND, mus[TABLE_HAND])
     tasks: list[Task] = [
         palm_task,
         hand_task,
@@ -276,14 +279,14 @@ def build_seated_work(
             [thigh_x - SEAT_CENTRE_BEHIND_THIGH, 0.0, mannequin.seat_height + SURFACE_OVERLAP]
         ),
         normal=np.array([0.0, 0.0, 1.0]),
-        mu=friction,
+        mu=min(mus[name] for name in SEAT_SITES),
         name="seat",
         half_extents=SEAT_HALF_EXTENTS,
     )
     table = Plane(
         point=np.array([table_front + TABLE_HALF_EXTENTS[0], 0.0, table_height]),
         normal=np.array([0.0, 0.0, 1.0]),
-        mu=friction,
+        mu=mus[TABLE_HAND],
         name="table",
         half_extents=TABLE_HALF_EXTENTS,
     )
@@ -294,6 +297,6 @@ def build_seated_work(
         np.zeros(model.nv),
         duration,
         {"reaching_hand": hand_goal, "table_hand": palm_spot, "com": com},
-        planes=(ground_plane(friction, SURFACE_OVERLAP), seat, table),
+        planes=(ground_plane(min(mus[name] for name in FOOT_SITES), SURFACE_OVERLAP), seat, table),
         contact_points=points,
     )

@@ -128,6 +128,13 @@ class SimulationResult:
         finite = margins[np.isfinite(margins)]
         return float(finite.min()) if finite.size else float("nan")
 
+    @property
+    def min_xcom_margin(self) -> float:
+        """Least recorded margin of stability of the XCoM [m] (``nan`` if never defined)."""
+        margins = self.record.xcom_margin
+        finite = margins[np.isfinite(margins)]
+        return float(finite.min()) if finite.size else float("nan")
+
     def summary(self) -> dict[str, object]:
         """Return the JSON-ready summary: engine, duration, tasks, margins, events, timing.
 
@@ -151,6 +158,7 @@ class SimulationResult:
             "duration": self.duration,
             "tasks": tasks,
             "min_com_margin": _json_number(self.min_com_margin),
+            "min_xcom_margin": _json_number(self.min_xcom_margin),
             "max_slip": _json_number(self.max_slip),
             "events": [event.as_dict() for event in self.events],
             "qp_failures": self.qp_failures,
@@ -353,11 +361,16 @@ def _measure(
             xcom_margin = margin_of_stability(extrapolated, polygon)
     except ContactError:
         # Not coplanar (a foot tilted by some microns on a physical engine, a hand on
-        # a table): the static CoM region is the support polygon's generalization.
+        # a table, a seat): the static CoM region is the support polygon's
+        # generalization, and both margins are measured to it (the region is computed
+        # once per stance and kept by balance.static_region).
         try:
             margin = com_margin(stance, com)
         except (ContactError, GeometryError):
             margin = float("nan")
+        height = float(com[2]) - ground
+        if not np.isnan(margin) and height > 0.0:
+            xcom_margin = com_margin(stance, xcom(com, com_velocity, height))
     except GeometryError:
         margin = float("nan")
     return com, cop, zmp, margin, xcom_margin

@@ -33,7 +33,7 @@ static CoM is balanced exactly when its projection lies inside (§3.4.1).
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Final
 
@@ -59,8 +59,8 @@ from poise.simulate.motions import (
     FOOT_SITES,
     MotionSetup,
     check_contact_sites,
-    check_friction,
     check_positive,
+    compute_site_frictions,
 )
 
 __all__ = [
@@ -293,14 +293,16 @@ def build_sit_to_stand(
     seat_ramp: float = 0.2,
     rise_time: float = 1.5,
     duration: float = 4.5,
-    friction: float = DEFAULT_FRICTION,
+    friction: float | Mapping[str, float] = DEFAULT_FRICTION,
     friction_margin: float = FRICTION_MARGIN,
     settings: ControllerSettings | None = None,
 ) -> MotionSetup:
     """Return the sit-to-stand setup (see the module docstring).
 
-    ``friction`` [-] is the floor's and the seat's Coulomb coefficient in the engines;
-    the controller's cones use ``friction_margin`` × ``friction`` (a fraction in
+    ``friction`` [-] is the Coulomb coefficient of the feet and the seat contacts, one
+    for all or a mapping site → μ (:func:`~poise.simulate.motions.compute_site_frictions`;
+    the engines' floor and seat take the smallest μ of the sites on them); the
+    controller's cones use ``friction_margin`` × μ (a fraction in
     (0, 1]): planned at the true coefficient, the feet sit on their cone's edge at the
     lean before seat-off, and any difference of contact model slides them.
 
@@ -312,7 +314,7 @@ def build_sit_to_stand(
     uses DAQP (:data:`SEATED_SOLVER`).
     """
     check_contact_sites(mannequin, (*FOOT_SITES, *SEAT_SITES))
-    check_friction(friction)
+    mus = compute_site_frictions(friction, (*FOOT_SITES, *SEAT_SITES))
     check_positive(
         lean_time=lean_time,
         seat_ramp=seat_ramp,
@@ -360,8 +362,10 @@ def build_sit_to_stand(
 
     if not (0.0 < friction_margin <= 1.0):
         raise ModelError(f"friction_margin must be in (0, 1], got {friction_margin!r}")
-    planned = friction * friction_margin
-    contacts = [Contact.at_site(mannequin, name, planned) for name in (*FOOT_SITES, *SEAT_SITES)]
+    contacts = [
+        Contact.at_site(mannequin, name, mus[name] * friction_margin)
+        for name in (*FOOT_SITES, *SEAT_SITES)
+    ]
     com_task = CoMTask(
         MinimumJerkReference(com, lean_com, 0.0, lean_time),
         mask=(True, True, False),
@@ -399,11 +403,11 @@ def build_sit_to_stand(
     seat = Plane(
         point=np.array([thigh_x - SEAT_CENTRE_BEHIND_THIGH, 0.0, seat_height + SURFACE_OVERLAP]),
         normal=np.array([0.0, 0.0, 1.0]),
-        mu=friction,
+        mu=min(mus[name] for name in SEAT_SITES),
         name="seat",
         half_extents=SEAT_HALF_EXTENTS,
     )
-    planes = (ground_plane(friction, SURFACE_OVERLAP), seat)
+    planes = (ground_plane(min(mus[name] for name in FOOT_SITES), SURFACE_OVERLAP), seat)
     points = compute_site_contact_points(mannequin, (*FOOT_SITES, *SEAT_SITES))
     return MotionSetup(
         controller,
