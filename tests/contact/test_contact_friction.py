@@ -8,7 +8,7 @@ import clarabel
 import numpy as np
 import pytest
 from contact_reference import compute_halfspaces_with_cdd, contains_all
-from hypothesis import assume, given
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from scipy import sparse
 
@@ -16,6 +16,8 @@ from poise.contact.friction import FrictionCone, compute_friction_pyramid
 from poise.errors import ContactError
 
 mus = st.floats(min_value=0.05, max_value=3.0)
+all_mus = st.one_of(st.just(0.0), st.floats(min_value=1e-3, max_value=1e3))  # [-] μ = 0 included
+scales = st.sampled_from([1e-3, 1.0, 1e4])  # [N] force magnitudes from a gram to a tonne
 edge_counts = st.integers(min_value=3, max_value=12)
 directions = st.tuples(st.floats(-1.0, 1.0), st.floats(-1.0, 1.0), st.floats(-1.0, 1.0)).filter(
     lambda v: math.hypot(*v) > 1e-3
@@ -44,8 +46,31 @@ def test_distance_matches_a_second_order_cone_program(mu, force):
     vector = np.array(force)
     cone = FrictionCone(mu)
     reference = _project_with_clarabel(mu, vector)
-    assert np.allclose(cone.project(vector), reference, atol=1e-6)
-    assert cone.distance(vector) == pytest.approx(np.linalg.norm(vector - reference), abs=1e-6)
+    # Clarabel at 1e-12 gaps meets the projection to ~5e-10 on forces of norm ≤ √3
+    assert np.allclose(cone.project(vector), reference, rtol=0.0, atol=1e-8)
+    assert cone.distance(vector) == pytest.approx(np.linalg.norm(vector - reference), abs=1e-8)
+
+
+@given(mu=all_mus, force=directions, scale=scales)
+def test_projection_is_the_moreau_decomposition(mu, force, scale):
+    """f = p + q with p in the cone, q in its polar cone (μ ‖q_t‖ ≤ −q_z) and p ⟂ q.
+
+    Moreau's theorem: this decomposition exists and is unique, and p is the nearest
+    point of the cone, so the three conditions check the projection and the distance
+    ‖q‖ without any solver, to round-off, for μ = 0 and μ up to 1e3 alike.
+    """
+    vector = np.array(force) * scale
+    cone = FrictionCone(mu)
+    nearest = cone.project(vector)
+    rest = vector - nearest
+    size = float(np.linalg.norm(vector))
+    round_off = 1e-14 * max(1.0, mu) * size
+    assert math.hypot(nearest[0], nearest[1]) <= mu * nearest[2] + round_off
+    assert mu * math.hypot(rest[0], rest[1]) <= -rest[2] + round_off
+    assert abs(float(nearest @ rest)) <= 1e-14 * max(1.0, mu) * size * size
+    assert cone.distance(vector) == pytest.approx(
+        float(np.linalg.norm(rest)), rel=1e-12, abs=round_off
+    )
 
 
 @given(mu=mus, force=directions)
@@ -62,8 +87,34 @@ def test_membership_is_the_distance_being_zero(mu, force):
 def test_signed_distance_inside_is_distance_to_the_boundary():
     """Inside, the signed distance is the distance to the generatrix: (μ z − r)/√(1+μ²)."""
     cone = FrictionCone(1.0)
-    assert cone.signed_distance([0.0, 0.0, 1.0]) == pytest.approx(1.0 / math.sqrt(2.0))
-    assert cone.signed_distance([0.0, 0.0, -2.0]) == pytest.approx(-2.0)
+    assert cone.signed_distance([0.0, 0.0, 1.0]) == pytest.approx(1.0 / math.sqrt(2.0), rel=1e-15)
+    assert cone.signed_distance([0.0, 0.0, -2.0]) == pytest.approx(-2.0, rel=1e-15)
+    assert FrictionCone(0.0).signed_distance([0.0, 0.0, 5.0]) == 0.0  # a ray has no interior
+
+
+@settings(max_examples=60)
+@given(mu=mus, force=directions, seed=st.integers(min_value=0, max_value=2**31 - 1))
+def test_signed_distance_inside_is_the_largest_ball_in_the_cone(mu, force, seed):
+    """Inside, every point within s of f is in the cone and a point 1.001 s away is not.
+
+    The outward point is f moved along the normal of the generatrix through f's
+    meridian, the cone's nearest boundary; the ball is probed on 200 random directions.
+    """
+    vector = np.array(force)
+    cone = FrictionCone(mu)
+    radial = math.hypot(vector[0], vector[1])
+    assume(mu * vector[2] - radial > 1e-6)
+    depth = cone.signed_distance(vector)
+    assert depth > 0.0
+    rng = np.random.default_rng(seed)
+    probes = rng.normal(size=(200, 3))
+    probes /= np.linalg.norm(probes, axis=1, keepdims=True)
+    for probe in vector + depth * (1.0 - 1e-9) * probes:
+        assert math.hypot(probe[0], probe[1]) <= mu * probe[2]
+    meridian = vector[:2] / radial if radial > 0.0 else np.array([1.0, 0.0])
+    outward = np.array([*meridian, -mu]) / math.sqrt(1.0 + mu * mu)
+    beyond = vector + 1.001 * depth * outward
+    assert math.hypot(beyond[0], beyond[1]) > mu * beyond[2]
 
 
 @given(mu=mus, edges=edge_counts, force=directions)
