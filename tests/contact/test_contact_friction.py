@@ -93,17 +93,23 @@ def test_signed_distance_inside_is_distance_to_the_boundary():
 
 
 @settings(max_examples=60)
-@given(mu=mus, force=directions, seed=st.integers(min_value=0, max_value=2**31 - 1))
-def test_signed_distance_inside_is_the_largest_ball_in_the_cone(mu, force, seed):
+@given(
+    mu=mus,
+    height=st.floats(min_value=1e-3, max_value=10.0),
+    share=st.floats(min_value=0.0, max_value=0.999),
+    angle=st.floats(min_value=-math.pi, max_value=math.pi),
+    seed=st.integers(min_value=0, max_value=2**31 - 1),
+)
+def test_signed_distance_inside_is_the_largest_ball_in_the_cone(mu, height, share, angle, seed):
     """Inside, every point within s of f is in the cone and a point 1.001 s away is not.
 
-    The outward point is f moved along the normal of the generatrix through f's
-    meridian, the cone's nearest boundary; the ball is probed on 200 random directions.
+    f is drawn inside: ‖f_t‖ = share × μ f_z, on the axis included. The outward point
+    is f moved along the normal of the generatrix through f's meridian, the cone's
+    nearest boundary; the ball is probed on 200 random directions.
     """
-    vector = np.array(force)
+    radial = share * mu * height
+    vector = np.array([radial * math.cos(angle), radial * math.sin(angle), height])
     cone = FrictionCone(mu)
-    radial = math.hypot(vector[0], vector[1])
-    assume(mu * vector[2] - radial > 1e-6)
     depth = cone.signed_distance(vector)
     assert depth > 0.0
     rng = np.random.default_rng(seed)
@@ -111,7 +117,7 @@ def test_signed_distance_inside_is_the_largest_ball_in_the_cone(mu, force, seed)
     probes /= np.linalg.norm(probes, axis=1, keepdims=True)
     for probe in vector + depth * (1.0 - 1e-9) * probes:
         assert math.hypot(probe[0], probe[1]) <= mu * probe[2]
-    meridian = vector[:2] / radial if radial > 0.0 else np.array([1.0, 0.0])
+    meridian = np.array([math.cos(angle), math.sin(angle)])
     outward = np.array([*meridian, -mu]) / math.sqrt(1.0 + mu * mu)
     beyond = vector + 1.001 * depth * outward
     assert math.hypot(beyond[0], beyond[1]) > mu * beyond[2]
