@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import cdd
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -60,10 +61,59 @@ def test_single_point_contact_has_no_residual_ball():
     assert balance.compute_residual_radius(stance, wrench, point).contains_wrench
 
 
+def _cdd_radius(generators: np.ndarray, wrench: np.ndarray, length_scale: float) -> float:
+    """Distance from ``wrench`` to the nearest facet of pos(G), facets by cddlib (exact).
+
+    In the scaled norm ‖S w‖, S = diag(1, 1, 1, 1/L, 1/L, 1/L), the distance from an
+    interior point to the facet a·w = 0 is −a·w / ‖S⁻¹ a‖; the least over the facets is
+    the radius of the largest ball inside. Rational arithmetic, no LP, no Qhull.
+    """
+    rows = np.hstack([np.zeros((generators.shape[1], 1)), generators.T])
+    matrix = cdd.matrix_from_array(rows.tolist(), rep_type=cdd.RepType.GENERATOR)
+    inequalities = cdd.copy_inequalities(cdd.polyhedron_from_matrix(matrix))
+    assert not inequalities.lin_set  # a full-dimensional cone: facets only
+    facets = -np.array(inequalities.array, dtype=float)[:, 1:]  # a·w ≤ 0
+    inverse = np.array([1.0, 1.0, 1.0, length_scale, length_scale, length_scale])
+    return float(np.min(-(facets @ wrench) / np.linalg.norm(facets * inverse, axis=1)))
+
+
 def test_box_on_four_points_has_a_positive_radius():
-    """A box resting on four frictional points has a residual ball of positive radius."""
+    """A box resting on four frictional points: the radius is cddlib's nearest-facet distance."""
     com = np.array([0.0, 0.0, 0.3])
-    assert balance.residual_radius(_box(), _rest_wrench(com, com), com) > 1.0
+    wrench = _rest_wrench(com, com)
+    radius = balance.residual_radius(_box(), wrench, com)
+    generators = _box().compute_generators(com, None, "inner").wrench_generators
+    assert radius > 1.0
+    assert radius == pytest.approx(_cdd_radius(generators, wrench, 1.0), rel=1e-12)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    com_xy=st.tuples(st.floats(-0.25, 0.25), st.floats(-0.2, 0.2)),
+    height=st.floats(0.05, 1.5),
+    mu=st.floats(0.05, 2.0),
+    length_scale=st.floats(0.05, 2.0),
+    offset=st.tuples(st.floats(-0.5, 0.5), st.floats(-0.5, 0.5), st.floats(-0.5, 0.5)),
+)
+def test_radius_is_the_nearest_cdd_facet_for_any_equilibrium(
+    com_xy, height, mu, length_scale, offset
+):
+    """Any CoM (inside or beyond the box), μ, L and origin: r = max(0, cddlib's distance).
+
+    CoMs beyond the corners reach the zero-radius side; low μ makes sliding the limit.
+    """
+    stance = _box(mu)
+    com = np.array([com_xy[0], com_xy[1], height])
+    point = com + np.array(offset)
+    wrench = _rest_wrench(com, point)
+    generators = stance.compute_generators(point, None, "inner").wrench_generators
+    expected = _cdd_radius(generators, wrench, length_scale)
+    result = balance.compute_residual_radius(stance, wrench, point, length_scale)
+    assert result.contains_wrench == (expected >= -1e-9 * WEIGHT)
+    if abs(expected) > 1e-9 * WEIGHT:
+        assert result.radius == pytest.approx(max(0.0, expected), rel=1e-9, abs=1e-9)
+    else:
+        assert result.radius <= 1e-8
 
 
 @pytest.mark.parametrize("length_scale", [1.0, 0.25])
@@ -143,6 +193,15 @@ def test_invariant_radius_is_the_least_over_origins_in_the_contact_hull():
     invariant = balance.invariant_residual_radius(stance, wrench, com, 0.5).radius
     rng = np.random.default_rng(11)
     points = stance.compute_contact_points()
+    # the least over the hull is reached at a contact point (module docstring): that
+    # least, each origin's radius from cddlib's facets at that origin, is the invariant
+    at_corners = []
+    for origin in points:
+        generators = stance.compute_generators(origin, None, "inner").wrench_generators
+        at_corners.append(
+            _cdd_radius(generators, compute_wrench_transport(com, origin) @ wrench, 0.5)
+        )
+    assert invariant == pytest.approx(min(at_corners), rel=1e-12)
     for weights in rng.dirichlet(np.ones(len(points)), size=50):
         origin = weights @ points
         moved = compute_wrench_transport(com, origin) @ wrench
