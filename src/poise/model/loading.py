@@ -26,6 +26,7 @@ __all__ = ["SiteSpec", "export_path", "joint_axis", "mannequin_from_model", "pri
 SiteSpec = ContactSite | Mapping[str, Any]
 MASSLESS: Final[float] = 1e-12  # [kg], a body lighter than this is no segment
 INERTIA_TOLERANCE: Final[float] = 1e-9  # [-], relative to the largest principal moment
+INERTIA_FLOOR: Final[float] = 1e-12  # [kg·m²], a moment above −this is rounding (1 g, 0.03 mm)
 IDENTITY_TOLERANCE: Final[float] = 1e-12  # [m, -], a placement this close to I is the identity
 
 _REVOLUTE_AXES: Final[dict[str, tuple[float, float, float]]] = {
@@ -145,7 +146,9 @@ def _check_inertia(body: str, inertia: pin.Inertia) -> None:
     ``body`` is a link, with the links fixed to it merged in.
 
     Its mass must be finite and ≥ 0 [kg] and its rotational inertia about the CoM
-    symmetric positive semi-definite [kg·m²] (to :data:`INERTIA_TOLERANCE`).
+    symmetric positive semi-definite [kg·m²]: no principal moment below
+    −max(:data:`INERTIA_TOLERANCE` × the largest, :data:`INERTIA_FLOOR`), so that the
+    rounding of a point mass written as zeros (−5·10⁻²⁰ kg·m² in real files) passes.
     """
     mass = float(inertia.mass)
     rotational = np.asarray(inertia.inertia, dtype=float)
@@ -154,7 +157,7 @@ def _check_inertia(body: str, inertia: pin.Inertia) -> None:
     if mass < 0.0:
         raise ModelError(f"body {body!r}: mass must be ≥ 0 kg, got {mass:g}; fix the link's mass")
     moments = np.linalg.eigvalsh(0.5 * (rotational + rotational.T))
-    if moments[0] < -INERTIA_TOLERANCE * max(float(moments[-1]), 1e-12):
+    if moments[0] < -max(INERTIA_TOLERANCE * float(moments[-1]), INERTIA_FLOOR):
         raise ModelError(
             f"body {body!r}: rotational inertia must be positive semi-definite, "
             f"got principal moments {np.round(moments, 9).tolist()} kg·m²; fix the link's "

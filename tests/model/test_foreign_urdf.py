@@ -1,0 +1,73 @@
+"""Foreign URDF humanoids: what real files hold (rounded point masses, joints whose zero
+lies outside their range, inertias MuJoCo refuses) loads, or is named with its fix."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from poise.errors import ModelError
+from poise.model import load_urdf
+
+BIPED = """<?xml version="1.0"?>
+<robot name="biped">
+  <link name="torso">
+    <inertial><origin xyz="0 0 0.2"/><mass value="10"/>
+      <inertia ixx="0.3" ixy="0" ixz="0" iyy="0.3" iyz="0" izz="0.1"/></inertial>
+  </link>
+  {legs}
+  <link name="arm">
+    <inertial><origin xyz="0 0 -0.2"/><mass value="{arm_mass}"/>
+      <inertia ixx="{ixx}" ixy="0" ixz="0" iyy="{iyy}" iyz="0" izz="{izz}"/></inertial>
+  </link>
+  <joint name="shoulder" type="revolute">
+    <origin xyz="0 0.2 0.4"/><parent link="torso"/><child link="arm"/>
+    <axis xyz="0 1 0"/><limit lower="{lower}" upper="1" effort="10" velocity="5"/>
+  </joint>
+</robot>
+"""
+LEG = """
+  <link name="{side}_leg">
+    <inertial><origin xyz="0 0 -0.25"/><mass value="3"/>
+      <inertia ixx="0.07" ixy="0" ixz="0" iyy="0.07" iyz="0" izz="0.005"/></inertial>
+  </link>
+  <joint name="{side}_hip_pitch" type="revolute">
+    <origin xyz="0 {y} 0"/><parent link="torso"/><child link="{side}_leg"/>
+    <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="50" velocity="5"/>
+  </joint>
+  <link name="{side}_foot_link"/>
+  <joint name="{side}_foot_fixed" type="fixed">
+    <origin xyz="0.03 0 -0.5"/><parent link="{side}_leg"/><child link="{side}_foot_link"/>
+  </joint>
+"""
+SOLES = {
+    site: {"frame": f"{side}_foot_link", "shape": "rectangle", "half_length": 0.1,
+           "half_width": 0.04}
+    for site, side in (("l_sole", "left"), ("r_sole", "right"))
+}  # fmt: skip
+
+
+def _write_biped(
+    path: Path,
+    arm_mass: float = 1.0,
+    arm_moments: tuple[float, float, float] = (0.01, 0.01, 0.001),
+    lower: float = -1.0,
+) -> Path:
+    legs = LEG.format(side="left", y=0.1) + LEG.format(side="right", y=-0.1)
+    ixx, iyy, izz = arm_moments
+    text = BIPED.format(legs=legs, arm_mass=arm_mass, ixx=ixx, iyy=iyy, izz=izz, lower=lower)
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def test_rounded_point_mass_loads(tmp_path: Path) -> None:
+    """A link written as a point mass whose zero moments were rounded to −5·10⁻²⁰ kg·m²
+    (as iCub's hips are) loads with its mass; a truly negative moment is still refused."""
+    path = _write_biped(tmp_path / "b.urdf", 0.526, (-5.42101e-20, -5.42101e-20, 0.0))
+    mannequin = load_urdf(path, contact_sites=SOLES)
+    assert mannequin.mass == pytest.approx(16.526)
+    assert mannequin.segment("arm").mass == pytest.approx(0.526)
+    _write_biped(path, 0.526, (-1e-4, 0.01, 0.01))
+    with pytest.raises(ModelError, match="body 'arm': rotational inertia must be positive semi"):
+        load_urdf(path)
