@@ -66,8 +66,12 @@ def test_json_summary_of_a_shipped_scenario_has_exactly_the_issue_keys(capsys, t
     assert summary["duration"] == 0.05
     assert {task["name"] for task in summary["tasks"]} == {"com", "posture"}
     for task in summary["tasks"]:
-        assert set(task) == {"name", "final_error", "max_error"}
+        assert set(task) == {"name", "final_error", "max_error", "unit"}
         assert 0.0 <= task["final_error"] <= task["max_error"]
+    assert {task["name"]: task["unit"] for task in summary["tasks"]} == {
+        "com": "m",
+        "posture": "rad",
+    }
     assert summary["events"] == []
     assert summary["qp_failures"] == 0
     assert (tmp_path / "quiet_standing.npz").exists()

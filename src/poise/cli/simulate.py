@@ -99,7 +99,16 @@ def run(args: argparse.Namespace) -> int:
     for name, error in result.final_task_errors.items():
         if error.size:
             largest = result.max_task_errors.get(name, float("nan"))
-            print(f"  {name}: final error {np.linalg.norm(error):.3g}, max {largest:.3g}")
+            unit = result.task_units.get(name, "")
+            suffix = f" {unit}" if unit else ""
+            line = (
+                f"  {name}: final error {np.linalg.norm(error):.3g}{suffix}, "
+                f"max {largest:.3g}{suffix}"
+            )
+            if name in result.final_pose_errors:
+                position, orientation = result.final_pose_errors[name]
+                line += f" (final: position {position:.3g} m, orientation {orientation:.3g} rad)"
+            print(line)
     print(f"  least CoM margin {1e3 * result.min_com_margin:.1f} mm")
     print(f"  least margin of stability (XCoM) {1e3 * result.min_xcom_margin:.1f} mm")
     print(f"  largest slip {1e3 * result.max_slip:.3f} mm, {result.qp_failures} relaxed QP step(s)")

@@ -53,6 +53,7 @@ from poise.contact.stance import Stance
 from poise.control.contact_terms import contact_name
 from poise.control.controller import WholeBodyController
 from poise.control.result import ControlStepResult
+from poise.control.tasks.frame_pose_task import FramePoseTask
 from poise.errors import (
     ContactError,
     GeometryError,
@@ -65,6 +66,7 @@ from poise.simulate.events import Event, EventDetector, EventKind
 from poise.simulate.ideal import integrate_ideal_unchecked
 from poise.simulate.record import TrajectoryRecord, TrajectoryRecorder
 from poise.simulate.state_checks import check_initial_state
+from poise.simulate.task_units import split_pose_error, task_error_unit
 
 __all__ = [
     "DEFAULT_RECORD_PERIOD",
@@ -120,6 +122,10 @@ class SimulationResult:
     timing: SimulationTiming
     final_task_errors: Mapping[str, np.ndarray] = field(default_factory=dict)
     max_task_errors: Mapping[str, float] = field(default_factory=dict)
+    task_units: Mapping[str, str] = field(default_factory=dict)
+    """Unit of each task's error norm (:mod:`poise.simulate.task_units`; "" if unknown)."""
+    final_pose_errors: Mapping[str, tuple[float, float]] = field(default_factory=dict)
+    """Per frame pose task, the final position [m] and orientation [rad] error norms."""
 
     @property
     def min_com_margin(self) -> float:
@@ -143,15 +149,21 @@ class SimulationResult:
         undefined (no CoM margin ever defined, an infinite real-time factor) is
         ``None``, JSON's null: JSON has no NaN.
         """
-        tasks = [
-            {
+        tasks = []
+        for name, error in self.final_task_errors.items():
+            if not np.asarray(error).size:
+                continue
+            entry: dict[str, object] = {
                 "name": name,
                 "final_error": _json_number(float(np.linalg.norm(error))),
                 "max_error": _json_number(float(self.max_task_errors.get(name, float("nan")))),
+                "unit": self.task_units.get(name, ""),
             }
-            for name, error in self.final_task_errors.items()
-            if np.asarray(error).size
-        ]
+            if name in self.final_pose_errors:
+                position, orientation = self.final_pose_errors[name]
+                entry["final_position_error"] = _json_number(position)
+                entry["final_orientation_error"] = _json_number(orientation)
+            tasks.append(entry)
         timing = self.timing
         return {
             "engine": self.engine,
@@ -611,4 +623,12 @@ def simulate(
         timing=timing,
         final_task_errors=dict(result.task_errors) if result is not None else {},
         max_task_errors=max_errors,
+        task_units={task.name: task_error_unit(task) for task in controller.tasks},
+        final_pose_errors={
+            task.name: split_pose_error(task, result.task_errors[task.name])
+            for task in controller.tasks
+            if isinstance(task, FramePoseTask)
+            and result is not None
+            and task.name in result.task_errors
+        },
     )
