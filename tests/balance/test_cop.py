@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
+from scipy.optimize import linprog
 from scipy.spatial import Delaunay
+from scipy.spatial.transform import Rotation
 
 from poise.balance.cop import compute_cop, compute_cop_of_point_forces, compute_total_wrench
 from poise.errors import ContactError, ShapeError
@@ -103,3 +105,76 @@ def test_the_cop_lies_in_the_convex_hull_of_the_contacts(
     centroid = points[:, :2].mean(axis=0)
     shrunk = centroid + (1.0 - 1e-9) * (cop[:2] - centroid)
     assert hull.find_simplex(shrunk) >= 0
+
+
+def _is_convex_combination(points: np.ndarray, target: np.ndarray, slack: float) -> bool:
+    """Independent LP: target = Σ w_i p_i within ``slack`` [m] per axis, w ≥ 0, Σ w = 1."""
+    count = points.shape[0]
+    equality = np.ones((1, count))
+    result = linprog(
+        np.zeros(count),
+        A_ub=np.vstack([points.T, -points.T]),
+        b_ub=np.concatenate([target + slack, -target + slack]),
+        A_eq=equality,
+        b_eq=[1.0],
+        bounds=[(0.0, None)] * count,
+        method="highs",
+    )
+    return bool(result.status == 0)
+
+
+@st.composite
+def pressing_forces_on_a_plane(draw: st.DrawFn):
+    """1-6 points on a plane of any orientation, collinear or repeated ones included, and
+    forces pressing on it (positive normal part, tangential part up to 2 × the normal)."""
+    rng = np.random.default_rng(draw(st.integers(min_value=0, max_value=2**31 - 1)))
+    rotation = Rotation.random(random_state=rng).as_matrix()
+    origin = rng.uniform(-2.0, 2.0, size=3)
+    count = draw(st.integers(min_value=1, max_value=6))
+    layout = draw(st.sampled_from(["spread", "collinear", "repeated"]))
+    planar = rng.uniform(-0.5, 0.5, size=(count, 2))
+    if layout == "collinear":
+        planar = np.outer(rng.uniform(-0.5, 0.5, size=count), rng.normal(size=2))
+    elif layout == "repeated":
+        planar[count // 2 :] = planar[0]
+    points = origin + np.column_stack([planar, np.zeros(count)]) @ rotation.T
+    local = np.column_stack(
+        [rng.uniform(-2.0, 2.0, size=(count, 2)), np.exp(rng.uniform(-3.0, 3.0, size=count))]
+    )
+    local[:, :2] *= local[:, 2:]
+    forces = local @ rotation.T
+    return points, forces, origin, rotation[:, 2]
+
+
+@settings(max_examples=60, deadline=None)
+@given(pressing_forces_on_a_plane())
+def test_the_cop_on_any_plane_is_in_the_hull_and_cancels_the_tangential_moment(case) -> None:
+    """On a plane of any orientation, degenerate point sets included, the CoP is on the
+    plane, a convex combination of the points (LP), and the moment about it is along n."""
+    points, forces, origin, normal = case
+    cop = compute_cop_of_point_forces(points, forces, origin, normal)
+    size = 1.0 + float(np.max(np.abs(points)))
+    assert abs(float(normal @ (cop - origin))) <= 1e-14 * size
+    assert _is_convex_combination(points, cop, 1e-12 * size)
+    moment = np.cross(points - cop, forces).sum(axis=0)  # (3.34) about the CoP, by hand
+    scale = size * float(np.sum(np.linalg.norm(forces, axis=1)))  # [N·m] moments' magnitude
+    assert np.linalg.norm(np.cross(normal, moment)) <= 1e-14 * scale
+
+
+@settings(max_examples=30, deadline=None)
+@given(pressing_forces_on_a_plane(), st.integers(min_value=0, max_value=2**31 - 1))
+def test_the_cop_moves_with_a_rigid_motion_of_the_scene(case, seed) -> None:
+    """Rotating and moving points, forces and plane together moves the CoP the same way."""
+    points, forces, origin, normal = case
+    rng = np.random.default_rng(seed)
+    rotation = Rotation.random(random_state=rng).as_matrix()
+    shift = rng.uniform(-3.0, 3.0, size=3)
+    cop = compute_cop_of_point_forces(points, forces, origin, normal)
+    moved = compute_cop_of_point_forces(
+        points @ rotation.T + shift,
+        forces @ rotation.T,
+        rotation @ origin + shift,
+        rotation @ normal,
+    )
+    size = 1.0 + float(np.max(np.abs(points))) + float(np.max(np.abs(shift)))
+    np.testing.assert_allclose(moved, rotation @ cop + shift, rtol=0.0, atol=1e-13 * size)
