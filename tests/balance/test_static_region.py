@@ -271,3 +271,90 @@ def test_a_two_sided_frictional_grasp_holds_the_weight_anywhere() -> None:
     assert np.max(np.abs(region.vertices)) == pytest.approx(100.0)
     # beyond the clipping square the answer still comes from the LP: balanced
     assert balance.is_statically_balanced(stance, 10.0, [150.0, -40.0, 1.0])
+
+
+def _ramp(slope: float, mu: float) -> Stance:
+    """Four point contacts on a ramp rising along x by ``slope`` [rad], 0.4 m × 0.2 m."""
+    normal = [-math.sin(slope), 0.0, math.cos(slope)]
+    return Stance(
+        [
+            Contact.point([x, y, x * math.tan(slope)], normal, mu)
+            for x in (-0.2, 0.2)
+            for y in (-0.1, 0.1)
+        ]
+    )
+
+
+@pytest.mark.parametrize("degrees", [5.0, 20.0, 40.0])
+def test_a_box_on_a_ramp_holds_exactly_when_mu_reaches_the_slope(degrees: float) -> None:
+    """On a ramp of angle θ a body at rest needs μ ≥ tan θ (exact cones): decided on both
+    sides of tan θ by 0.1 %; with enough friction the region is the contacts' (x, y) hull.
+
+    The weight has a tangential part m g sin θ and a normal part m g cos θ, and every
+    force's tangential part is at most μ times its normal part (Coulomb, eq. 3.14).
+    """
+    slope = math.radians(degrees)
+    com = [0.0, 0.0, 0.8]
+    critical = math.tan(slope)
+    for friction in ("exact", "pyramid"):
+        assert not balance.is_statically_balanced(
+            _ramp(slope, 0.999 * critical), 70.0, com, friction=friction
+        )
+    assert balance.is_statically_balanced(
+        _ramp(slope, 1.001 * critical), 70.0, com, friction="exact"
+    )
+    # the 4-edge inner pyramid, its edges at 45° to the slope, reaches μ/√2 up the ramp
+    assert not balance.is_statically_balanced(
+        _ramp(slope, 1.001 * critical), 70.0, com, friction="pyramid"
+    )
+    assert balance.is_statically_balanced(
+        _ramp(slope, 1.001 * math.sqrt(2.0) * critical), 70.0, com, friction="pyramid"
+    )
+    rectangle = np.array([[-0.2, -0.1], [0.2, -0.1], [0.2, 0.1], [-0.2, 0.1]])
+    region = compute_static_com_region(_ramp(slope, 2.0 * critical + 0.5))
+    assert region.status == "bounded"
+    _same_polygon(region.vertices, rectangle, 1e-7)
+
+
+@pytest.mark.parametrize("friction", ["pyramid", "exact"])
+def test_zero_friction_on_a_ramp_holds_nothing_and_on_flat_ground_the_support(
+    friction: str,
+) -> None:
+    """μ = 0: a ramp of 1° gives an empty region; flat ground gives the support rectangle."""
+    ramp = compute_static_com_region(_ramp(math.radians(1.0), 0.0), friction=friction)
+    assert ramp.status == "empty"
+    assert balance.com_margin(_ramp(math.radians(1.0), 0.0), [0.0, 0.0, 1.0]) == -math.inf
+    flat = compute_static_com_region(_box_stance(0.0), friction=friction)
+    rectangle = np.array([[-0.2, -0.1], [0.2, -0.1], [0.2, 0.1], [-0.2, 0.1]])
+    _same_polygon(flat.vertices, rectangle, 1e-9)
+    assert balance.com_margin(_box_stance(0.0), [0.05, 0.02, 1.0]) == pytest.approx(0.08, abs=1e-12)
+
+
+def test_a_com_exactly_above_the_support_boundary_is_balanced_with_zero_margin() -> None:
+    """Above an edge or a corner of the box the margin is 0 and the CoM is (just) balanced;
+    1 µm outside it is not, whatever the friction model."""
+    stance = _box_stance()
+    for point in ([0.2, 0.0], [0.0, -0.1], [0.2, 0.1], [-0.2, -0.1]):
+        assert balance.com_margin(stance, [*point, 1.0]) == pytest.approx(0.0, abs=1e-12)
+        for friction in ("pyramid", "exact"):
+            assert balance.is_statically_balanced(stance, 70.0, [*point, 1.0], friction=friction)
+            beyond = np.array(point) * (1.0 + 1e-5)
+            assert not balance.is_statically_balanced(
+                stance, 70.0, [*beyond, 1.0], friction=friction
+            )
+
+
+def test_the_region_boundary_agrees_with_the_independent_lp_a_micrometre_away() -> None:
+    """Feet + hand: at each edge's midpoint and quarter points, the independent LP is
+    feasible 1 µm inside and infeasible 1 µm outside (the grid test skips 1 mm there)."""
+    stance = _feet_and_hand()
+    region = balance.static_com_region(stance, edges=4)
+    for start, end in zip(region, np.roll(region, -1, axis=0), strict=True):
+        edge = end - start
+        inward = np.array([-edge[1], edge[0]]) / np.linalg.norm(edge)
+        for fraction in (0.25, 0.5, 0.75):
+            point = start + fraction * edge
+            assert _independent_lp_feasible(stance, np.array([*(point + 1e-6 * inward), 1.0]), 70.0)
+            assert not _independent_lp_feasible(
+                stance, np.array([*(point - 1e-6 * inward), 1.0]), 70.0
+            )
