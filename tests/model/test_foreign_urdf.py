@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+import pinocchio as pin
 import pytest
 
 from poise.errors import ModelError
@@ -71,3 +73,22 @@ def test_rounded_point_mass_loads(tmp_path: Path) -> None:
     _write_biped(path, 0.526, (-1e-4, 0.01, 0.01))
     with pytest.raises(ModelError, match="body 'arm': rotational inertia must be positive semi"):
         load_urdf(path)
+
+
+def test_joint_whose_zero_is_outside_its_range_must_be_given(tmp_path: Path) -> None:
+    """A joint whose range excludes 0 (iCub's elbows, Talos's arm_2) is named when a posture
+    leaves it at 0; given an angle in range, the posture is inside every limit."""
+    path = _write_biped(tmp_path / "b.urdf", lower=0.1)
+    mannequin = load_urdf(path, contact_sites=SOLES)
+    message = r"these do not: 'shoulder' \[0.1, 1\] rad; .* e.g. posture\(\{'shoulder': 0.1\}\)"
+    with pytest.raises(ModelError, match=message):
+        mannequin.posture("standing")
+    with pytest.raises(ModelError, match=message):
+        mannequin.posture({"left_hip_pitch": 0.2})
+    q = mannequin.posture({"shoulder": 0.3})
+    assert q[mannequin.joint("shoulder").idx_q] == pytest.approx(0.3)
+    angles = q[7:]
+    assert np.all(mannequin.lower_limits <= angles) and np.all(angles <= mannequin.upper_limits)
+    data = mannequin.create_data()
+    pin.framesForwardKinematics(mannequin.model, data, q)
+    assert data.oMf[mannequin.frame_id("left_foot_link")].translation[2] == pytest.approx(0.0)

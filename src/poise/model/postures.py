@@ -164,9 +164,33 @@ def _check_angle(mannequin: Mannequin, name: str, value: float, degrees: bool) -
         raise ModelError(f"joint {joint.name!r}: angle {shown}")
 
 
+def _check_default_angles(mannequin: Mannequin, given: set[str]) -> None:
+    """Raise :class:`ModelError` if a joint left at 0 has 0 outside its range of motion.
+
+    The mannequin's ranges all hold 0; a loaded model's may not (iCub's elbows start
+    at 5.5°), and a configuration outside the limits is no posture.
+    """
+    outside = [
+        joint
+        for joint in mannequin.joints
+        if joint.name not in given
+        and not (joint.lower - LIMIT_TOLERANCE <= 0.0 <= joint.upper + LIMIT_TOLERANCE)
+    ]
+    if outside:
+        ranges = ", ".join(
+            f"{joint.name!r} [{joint.lower:.6g}, {joint.upper:.6g}] rad" for joint in outside
+        )
+        example = ", ".join(f"{joint.name!r}: {joint.lower:.6g}" for joint in outside)
+        raise ModelError(
+            f"joints left at their default angle 0 must have 0 in their range of motion; "
+            f"these do not: {ranges}; give them angles in range, e.g. posture({{{example}}})"
+        )
+
+
 def _configuration_from_angles(
     mannequin: Mannequin, angles: Mapping[str, float], degrees: bool
 ) -> np.ndarray:
+    _check_default_angles(mannequin, {mannequin.joint(name).name for name in angles})
     q = mannequin.neutral_configuration()
     for name, raw in angles.items():
         try:
