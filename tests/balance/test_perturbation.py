@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from balance_reference import compute_cdd_scaling
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.optimize import linprog
 
 from poise import balance
@@ -59,7 +62,11 @@ def test_scaling_of_horizontal_pushes_is_the_tipping_or_sliding_limit():
 
 
 def test_scaling_matches_bisection_on_a_random_polytope():
-    """One ray shot per vertex gives the same scaling as bisection on membership."""
+    """One ray shot per vertex gives the same scaling as bisection on membership.
+
+    Bisection on HiGHS feasibility (primal tolerance 1e-7 on rows of ~200 N) agrees to
+    ~1e-9; cddlib's exact facets give the scaling in closed form, to round-off.
+    """
     stance = _box(0.6)
     point = np.array([0.02, -0.01, 0.4])
     wrench = np.array([0.0, 0.0, WEIGHT, 0.0, 0.0, 0.0])
@@ -68,9 +75,38 @@ def test_scaling_matches_bisection_on_a_random_polytope():
     result = balance.compute_perturbation_scaling(stance, wrench, vertices, point)
     generators = stance.compute_generators(point).wrench_generators
     expected = _bisect_scaling(generators, wrench, vertices)
-    assert result.scaling == pytest.approx(expected, rel=1e-6)
+    assert result.scaling == pytest.approx(expected, rel=1e-8)
+    assert result.scaling == pytest.approx(
+        compute_cdd_scaling(generators, wrench, vertices), rel=1e-11
+    )
     limiting = vertices[result.limiting_vertex]
     assert not _inside(generators, wrench + 1.001 * result.scaling * limiting)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    seed=st.integers(min_value=0, max_value=2**31 - 1),
+    mu=st.floats(0.05, 2.0),
+    com_xy=st.tuples(st.floats(-0.09, 0.09), st.floats(-0.09, 0.09)),
+    height=st.floats(0.1, 1.2),
+    count=st.integers(min_value=1, max_value=12),
+)
+def test_scaling_is_cddlibs_closed_form_for_any_polytope(seed, mu, com_xy, height, count):
+    """Random μ, CoM, moment origin and perturbation vertices: the scaling is the least
+    −a·w0 / a·v over cddlib's facets a and vertices v, to 1e-9."""
+    rng = np.random.default_rng(seed)
+    stance = _box(mu)
+    com = np.array([com_xy[0], com_xy[1], height])
+    point = com + rng.uniform(-0.3, 0.3, size=3)
+    force = np.array([0.0, 0.0, WEIGHT])
+    wrench = np.concatenate([force, np.cross(com - point, force)])
+    vertices = rng.normal(scale=[8, 8, 8, 1, 1, 1], size=(count, 6))
+    result = balance.compute_perturbation_scaling(stance, wrench, vertices, point)
+    generators = stance.compute_generators(point).wrench_generators
+    expected = compute_cdd_scaling(generators, wrench, vertices)
+    assert result.contains_wrench
+    assert result.scaling == pytest.approx(expected, rel=1e-9)
+    assert result.stable == (expected >= 1.0) or abs(expected - 1.0) < 1e-9
 
 
 def test_stability_is_a_scaling_of_at_least_one():

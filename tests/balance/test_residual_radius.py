@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-import cdd
 import numpy as np
 import pytest
+from balance_reference import compute_cdd_radius
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import linprog
@@ -61,22 +61,6 @@ def test_single_point_contact_has_no_residual_ball():
     assert balance.compute_residual_radius(stance, wrench, point).contains_wrench
 
 
-def _cdd_radius(generators: np.ndarray, wrench: np.ndarray, length_scale: float) -> float:
-    """Distance from ``wrench`` to the nearest facet of pos(G), facets by cddlib (exact).
-
-    In the scaled norm ‖S w‖, S = diag(1, 1, 1, 1/L, 1/L, 1/L), the distance from an
-    interior point to the facet a·w = 0 is −a·w / ‖S⁻¹ a‖; the least over the facets is
-    the radius of the largest ball inside. Rational arithmetic, no LP, no Qhull.
-    """
-    rows = np.hstack([np.zeros((generators.shape[1], 1)), generators.T])
-    matrix = cdd.matrix_from_array(rows.tolist(), rep_type=cdd.RepType.GENERATOR)
-    inequalities = cdd.copy_inequalities(cdd.polyhedron_from_matrix(matrix))
-    assert not inequalities.lin_set  # a full-dimensional cone: facets only
-    facets = -np.array(inequalities.array, dtype=float)[:, 1:]  # a·w ≤ 0
-    inverse = np.array([1.0, 1.0, 1.0, length_scale, length_scale, length_scale])
-    return float(np.min(-(facets @ wrench) / np.linalg.norm(facets * inverse, axis=1)))
-
-
 def test_box_on_four_points_has_a_positive_radius():
     """A box resting on four frictional points: the radius is cddlib's nearest-facet distance."""
     com = np.array([0.0, 0.0, 0.3])
@@ -84,7 +68,7 @@ def test_box_on_four_points_has_a_positive_radius():
     radius = balance.residual_radius(_box(), wrench, com)
     generators = _box().compute_generators(com, None, "inner").wrench_generators
     assert radius > 1.0
-    assert radius == pytest.approx(_cdd_radius(generators, wrench, 1.0), rel=1e-12)
+    assert radius == pytest.approx(compute_cdd_radius(generators, wrench, 1.0), rel=1e-12)
 
 
 @settings(max_examples=25, deadline=None)
@@ -107,7 +91,7 @@ def test_radius_is_the_nearest_cdd_facet_for_any_equilibrium(
     point = com + np.array(offset)
     wrench = _rest_wrench(com, point)
     generators = stance.compute_generators(point, None, "inner").wrench_generators
-    expected = _cdd_radius(generators, wrench, length_scale)
+    expected = compute_cdd_radius(generators, wrench, length_scale)
     result = balance.compute_residual_radius(stance, wrench, point, length_scale)
     assert result.contains_wrench == (expected >= -1e-9 * WEIGHT)
     if abs(expected) > 1e-9 * WEIGHT:
@@ -199,7 +183,7 @@ def test_invariant_radius_is_the_least_over_origins_in_the_contact_hull():
     for origin in points:
         generators = stance.compute_generators(origin, None, "inner").wrench_generators
         at_corners.append(
-            _cdd_radius(generators, compute_wrench_transport(com, origin) @ wrench, 0.5)
+            compute_cdd_radius(generators, compute_wrench_transport(com, origin) @ wrench, 0.5)
         )
     assert invariant == pytest.approx(min(at_corners), rel=1e-12)
     for weights in rng.dirichlet(np.ones(len(points)), size=50):
