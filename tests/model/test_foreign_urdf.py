@@ -5,12 +5,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import mujoco
 import numpy as np
 import pinocchio as pin
 import pytest
 
 from poise.errors import ModelError
-from poise.model import load_urdf
+from poise.model import Mannequin, export_mjcf, load_urdf
+from poise.model.mjcf import mujoco_qpos
 
 BIPED = """<?xml version="1.0"?>
 <robot name="biped">
@@ -92,3 +94,41 @@ def test_joint_whose_zero_is_outside_its_range_must_be_given(tmp_path: Path) -> 
     data = mannequin.create_data()
     pin.framesForwardKinematics(mannequin.model, data, q)
     assert data.oMf[mannequin.frame_id("left_foot_link")].translation[2] == pytest.approx(0.0)
+
+
+def _mujoco_mass_matrix(mannequin: Mannequin, path: Path, q: np.ndarray) -> np.ndarray:
+    """MuJoCo's M(q) of the export in Pinocchio's velocity order (root upright: the free
+    joint's velocity is then Pinocchio's, the joints are permuted)."""
+    model = mujoco.MjModel.from_xml_path(str(path))
+    data = mujoco.MjData(model)
+    order = [model.joint(i).name for i in range(1, model.njnt)]
+    data.qpos[:] = mujoco_qpos(mannequin, q, order)
+    mujoco.mj_forward(model, data)
+    matrix = np.zeros((model.nv, model.nv))
+    mujoco.mj_fullM(model, data, matrix)
+    permutation = np.zeros((model.nv, model.nv))
+    permutation[0:6, 0:6] = np.eye(6)
+    for row, name in enumerate(order, start=6):
+        permutation[row, mannequin.joint(name).idx_v] = 1.0
+    return np.asarray(permutation.T @ matrix @ permutation)
+
+
+def test_point_mass_exports_to_mujoco(tmp_path: Path) -> None:
+    """A point-mass link (zero moments, rounded) is written with moments MuJoCo accepts; its
+    mass matrix stays Pinocchio's to the 10⁻⁹ kg·m² written."""
+    path = _write_biped(tmp_path / "b.urdf", 0.526, (-5.42101e-20, -5.42101e-20, 0.0))
+    mannequin = load_urdf(path, contact_sites=SOLES)
+    q = mannequin.posture({"shoulder": 0.4, "left_hip_pitch": -0.3})
+    exported = export_mjcf(mannequin, tmp_path / "b.xml")
+    expected = pin.crba(mannequin.model, mannequin.create_data(), q)
+    expected = np.triu(expected) + np.triu(expected, 1).T
+    np.testing.assert_allclose(_mujoco_mass_matrix(mannequin, exported, q), expected, atol=1e-8)
+
+
+def test_inertia_breaking_the_triangle_inequality_is_named_at_export(tmp_path: Path) -> None:
+    """Romeo's shoulders have A + B < C: loading works (Pinocchio takes it), the MJCF export
+    names the body instead of MuJoCo's compiler error."""
+    path = _write_biped(tmp_path / "b.urdf", 0.57, (0.00066, 0.00068, 0.0066))
+    mannequin = load_urdf(path, contact_sites=SOLES)
+    with pytest.raises(ModelError, match=r"body 'arm': principal moments .* triangle inequality"):
+        export_mjcf(mannequin, tmp_path / "b.xml")

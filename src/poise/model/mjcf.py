@@ -8,7 +8,9 @@ Pinocchio's chain of joints with massless links between them. Hinge anchors and
 axes are written in the body frame at q = 0.
 
 Each body carries an explicit ``inertial`` (mass, CoM, full inertia about the
-CoM; the compiler does not infer inertia from geoms), simple collision geoms
+CoM; the compiler does not infer inertia from geoms; principal moments below
+10⁻⁹ kg·m², a point mass, written as 10⁻⁹ since MuJoCo wants them positive; a
+body breaking the triangle inequality is a :class:`ModelError`), simple collision geoms
 (capsules, boxes, spheres; each sole a box whose bottom face is the sole
 rectangle) that collide with the environment only (``contype=1``,
 ``conaffinity=0``: a default floor collides with them, they do not collide with
@@ -48,6 +50,8 @@ __all__ = ["export_mjcf", "load_mjcf", "mjcf_string", "mujoco_qpos"]
 
 SITE_THICKNESS: Final[float] = 0.001  # [m], half thickness of a rectangle site's box
 POINT_SITE_RADIUS: Final[float] = 0.01  # [m], radius of a point site's sphere
+MIN_PRINCIPAL_MOMENT: Final[float] = 1e-9  # [kg·m²], least moment written (1 g at 1 mm)
+TRIANGLE_TOLERANCE: Final[float] = 1e-9  # [-], relative slack of A + B ≥ C for rounding
 
 
 @dataclass
@@ -93,6 +97,30 @@ def _group_bodies(model: pin.Model) -> _Body:
     return build(1)
 
 
+def mujoco_inertia(body: str, inertia: np.ndarray) -> np.ndarray:
+    """Return the rotational inertia [kg·m²] about the CoM that MuJoCo accepts for ``inertia``.
+
+    MuJoCo wants positive principal moments that satisfy the triangle inequality
+    A + B ≥ C. Moments below :data:`MIN_PRINCIPAL_MOMENT` (a point mass, its zeros
+    rounded, as in iCub's legs) are raised to it, which changes the mass matrix by
+    at most that much; a body that breaks the triangle inequality (Romeo's
+    ``RShoulderYaw``: 0.00066 + 0.00068 < 0.0066 kg·m²) has no physical inertia, and
+    :class:`ModelError` names it.
+    """
+    symmetric = 0.5 * (inertia + inertia.T)
+    moments, axes = np.linalg.eigh(symmetric)
+    raised = np.maximum(moments, MIN_PRINCIPAL_MOMENT)
+    if raised[0] + raised[1] < raised[2] * (1.0 - TRIANGLE_TOLERANCE):
+        raise ModelError(
+            f"body {body!r}: principal moments {np.round(moments, 9).tolist()} kg·m² break "
+            "the triangle inequality A + B ≥ C that MuJoCo requires of a rigid body; fix "
+            "the link's inertia tensor (Pinocchio and the ideal mode accept it)"
+        )
+    if moments[0] >= MIN_PRINCIPAL_MOMENT:
+        return symmetric
+    return np.asarray(axes @ np.diag(raised) @ axes.T)
+
+
 def _quat_wxyz(rotation: np.ndarray) -> list[float]:
     coefficients = pin.Quaternion(np.array(rotation)).coeffs()  # x, y, z, w
     return [coefficients[3], coefficients[0], coefficients[1], coefficients[2]]
@@ -129,7 +157,7 @@ def _write_body(
     )
     inertia = model.inertias[last]
     if inertia.mass > 0.0:
-        matrix = np.array(inertia.inertia)
+        matrix = mujoco_inertia(name, np.array(inertia.inertia))
         ET.SubElement(
             element,
             "inertial",
