@@ -40,8 +40,8 @@ def test_every_ray_satisfies_every_facet(seed: int, d: int, k: int) -> None:
     cone = PolyhedralCone.from_rays(random_generators(seed, d, k))
     products = cone.halfspaces @ cone.irredundant_generators
     assert products.size == 0 or products.max() <= 1e-9
-    assert np.allclose(np.linalg.norm(cone.halfspaces, axis=1), 1.0)
-    assert np.allclose(np.linalg.norm(cone.rays, axis=0), 1.0)
+    assert np.allclose(np.linalg.norm(cone.halfspaces, axis=1), 1.0, rtol=0.0, atol=1e-12)
+    assert np.allclose(np.linalg.norm(cone.rays, axis=0), 1.0, rtol=0.0, atol=1e-12)
 
 
 @given(seed=seeds, d=dimensions, k=counts, rank=st.integers(min_value=1, max_value=6))
@@ -169,7 +169,7 @@ def test_coplanar_generators_give_a_planar_cone() -> None:
     cone = PolyhedralCone.from_rays(np.array([[1.0, 0, 1], [-1, 0, 1], [0, 0, 1]]).T)
     assert cone.dimension == 2
     assert cone.rays.shape == (3, 2)
-    assert np.allclose(np.abs(cone.equalities), [[0, 1, 0]])
+    assert np.allclose(np.abs(cone.equalities), [[0, 1, 0]], rtol=0.0, atol=1e-12)
     assert cone.contains(np.array([0.5, 0, 1])) and not cone.contains(np.array([0, 0.1, 1]))
 
 
@@ -206,7 +206,7 @@ def test_a_halfspace_has_a_lineality_of_codimension_one() -> None:
     cone = PolyhedralCone.from_halfspaces(np.array([[0.0, 0, -1]]))
     assert cone.lineality.shape == (3, 2)
     assert cone.rays.shape == (3, 1)
-    assert np.allclose(cone.rays[:, 0], [0, 0, 1])
+    assert np.allclose(cone.rays[:, 0], [0, 0, 1], rtol=0.0, atol=1e-12)
     assert cone.contains(np.array([5.0, -7, 0.1])) and not cone.contains(np.array([0, 0, -0.1]))
 
 
@@ -285,7 +285,7 @@ def test_generators_containing_a_line_have_a_lineality_space() -> None:
     """pos(e1, -e1, e2 + e3) is a half-plane-times-line: lineality e1, one ray, in a 2-D span."""
     cone = PolyhedralCone.from_rays(np.array([[1.0, 0, 0], [-1.0, 0, 0], [0, 1.0, 1.0]]).T)
     assert cone.lineality.shape == (3, 1)
-    assert np.allclose(np.abs(cone.lineality[:, 0]), [1, 0, 0])
+    assert np.allclose(np.abs(cone.lineality[:, 0]), [1, 0, 0], rtol=0.0, atol=1e-12)
     assert cone.dimension == 2 and not cone.is_pointed()
     assert cone.contains(np.array([-5.0, 1.0, 1.0])) and not cone.contains(
         np.array([0, -1.0, -1.0])

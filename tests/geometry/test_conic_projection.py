@@ -39,7 +39,7 @@ def test_a_disc_is_bracketed_to_the_area_tolerance(tolerance: float) -> None:
     assert np.max(np.abs(distances - RADIUS)) <= SOLVER_TOLERANCE
     inner, outer = area(result.inner_polygon), area(result.outer_polygon)
     assert inner <= math.pi * RADIUS**2 <= outer
-    assert result.area_gap == pytest.approx((outer - inner) / inner)
+    assert result.area_gap == pytest.approx((outer - inner) / inner, rel=1e-12)
     assert result.area_gap <= tolerance
     # a disc needs about π / √tolerance shots, no more than twice that
     assert result.shots <= 2.0 * math.pi / math.sqrt(tolerance)

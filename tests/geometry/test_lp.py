@@ -20,11 +20,13 @@ def test_optimum_of_a_small_lp_and_a_re_solve_with_new_cost() -> None:
     )
     result = program.solve()
     assert result.status == "optimal"
-    assert np.allclose(result.x, [3.0, 0.5]) and result.objective == pytest.approx(-3.5)
+    assert np.allclose(
+        result.x, [3.0, 0.5], rtol=0.0, atol=1e-9
+    ) and result.objective == pytest.approx(-3.5, rel=1e-9)
     program.set_cost(np.array([0.0, -1.0]))
-    assert np.allclose(program.solve().x, [0.0, 2.0])
+    assert np.allclose(program.solve().x, [0.0, 2.0], rtol=0.0, atol=1e-9)
     program.set_row_bounds(0, -np.inf, 6.0)
-    assert np.allclose(program.solve().x, [0.0, 3.0])
+    assert np.allclose(program.solve().x, [0.0, 3.0], rtol=0.0, atol=1e-9)
 
 
 def test_infeasible_and_unbounded_are_answers() -> None:
@@ -68,7 +70,7 @@ def test_unbounded_or_infeasible_is_told_apart_by_a_feasibility_solve() -> None:
     assert infeasible._separate_unbounded_from_infeasible().status == "infeasible"
     unbounded.add_rows(np.array([[1.0, 0.0]]), -np.inf, 2.0)
     result = unbounded.solve()
-    assert result.status == "optimal" and result.objective == pytest.approx(-2.0)
+    assert result.status == "optimal" and result.objective == pytest.approx(-2.0, rel=1e-9)
 
 
 def _small_program() -> LinearProgram:
@@ -80,8 +82,8 @@ def _small_program() -> LinearProgram:
 
 def _assert_solves(program: LinearProgram) -> None:
     result = program.solve()
-    assert result.status == "optimal" and np.allclose(result.x, [3.0, 0.5])
-    assert result.objective == pytest.approx(-3.5)
+    assert result.status == "optimal" and np.allclose(result.x, [3.0, 0.5], rtol=0.0, atol=1e-9)
+    assert result.objective == pytest.approx(-3.5, rel=1e-9)
 
 
 def _raw_highs_run(threads: int) -> highspy.HighsStatus:

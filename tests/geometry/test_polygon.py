@@ -75,12 +75,12 @@ def test_signed_distance_matches_dense_boundary_samples(seed: int) -> None:
 def test_signed_distance_of_the_unit_square() -> None:
     """Centre of the unit square is 0.5 inside; (2, 0.5) is 1 outside; a corner is 0."""
     square = np.array([[0.0, 0], [1, 0], [1, 1], [0, 1]])
-    assert signed_distance(square, [0.5, 0.5]) == pytest.approx(0.5)
-    assert signed_distance(square, [2.0, 0.5]) == pytest.approx(-1.0)
-    assert signed_distance(square, [2.0, 2.0]) == pytest.approx(-np.sqrt(2.0))
+    assert signed_distance(square, [0.5, 0.5]) == pytest.approx(0.5, rel=1e-12)
+    assert signed_distance(square, [2.0, 0.5]) == pytest.approx(-1.0, rel=1e-12)
+    assert signed_distance(square, [2.0, 2.0]) == pytest.approx(-np.sqrt(2.0), rel=1e-12)
     assert signed_distance(square, [1.0, 1.0]) == 0.0
     assert contains(square, [1.0, 0.3]) and not contains(square, [1.0 + 1e-9, 0.3])
-    assert area(square) == pytest.approx(1.0)
+    assert area(square) == pytest.approx(1.0, rel=1e-12)
 
 
 @given(seed=seeds)
@@ -99,14 +99,14 @@ def test_degenerate_polygons_have_no_interior() -> None:
     point = convex_hull([[1.0, 2.0], [1.0, 2.0]])
     assert point.shape == (1, 2)
     assert area(point) == 0.0
-    assert signed_distance(point, [4.0, 6.0]) == pytest.approx(-5.0)
+    assert signed_distance(point, [4.0, 6.0]) == pytest.approx(-5.0, rel=1e-12)
     assert contains(point, [1.0, 2.0]) and not contains(point, [1.0, 2.1])
     segment = convex_hull([[0.0, 0.0], [2.0, 0.0], [1.0, 0.0]])
     assert np.array_equal(segment, [[0.0, 0.0], [2.0, 0.0]])
     assert area(segment) == 0.0
     assert signed_distance(segment, [1.0, 0.0]) == 0.0
-    assert signed_distance(segment, [1.0, 3.0]) == pytest.approx(-3.0)
-    assert signed_distance(segment, [-3.0, 4.0]) == pytest.approx(-5.0)
+    assert signed_distance(segment, [1.0, 3.0]) == pytest.approx(-3.0, rel=1e-12)
+    assert signed_distance(segment, [-3.0, 4.0]) == pytest.approx(-5.0, rel=1e-12)
 
 
 def test_bad_polygons_raise_named_errors() -> None:
@@ -128,8 +128,10 @@ def test_large_and_small_polygon_paths_agree_with_the_closed_form() -> None:
         angles = 2 * np.pi * np.arange(count) / count
         polygon = convex_hull(np.column_stack([np.cos(angles), np.sin(angles)]))
         assert polygon.shape == (count, 2)
-        assert signed_distance(polygon, [0.0, 0.0]) == pytest.approx(np.cos(np.pi / count))
-        assert signed_distance(polygon, [3.0, 0.0]) == pytest.approx(-2.0)
+        assert signed_distance(polygon, [0.0, 0.0]) == pytest.approx(
+            np.cos(np.pi / count), rel=1e-12
+        )
+        assert signed_distance(polygon, [3.0, 0.0]) == pytest.approx(-2.0, rel=1e-12)
         points = np.random.default_rng(count).normal(size=(50, 2))
         single = [signed_distance(polygon, point) for point in points]
-        assert np.allclose(single, signed_distances(polygon, points), atol=1e-15)
+        assert np.allclose(single, signed_distances(polygon, points), atol=1e-15, rtol=0.0)

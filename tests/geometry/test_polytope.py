@@ -34,7 +34,7 @@ def test_unit_cube_from_halfspaces_has_eight_vertices() -> None:
     cube = Polytope.from_halfspaces(np.vstack([np.eye(3), -np.eye(3)]), np.ones(6))
     expected = {(a, b, c) for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)}
     assert {tuple(np.round(v).astype(int)) for v in cube.vertices} == expected
-    assert np.allclose(np.abs(cube.vertices), 1.0)
+    assert np.allclose(np.abs(cube.vertices), 1.0, rtol=0.0, atol=1e-12)
     assert cube.dimension == 3
 
 
@@ -103,7 +103,7 @@ def test_affine_image_of_the_square_is_a_parallelogram() -> None:
     for vertex in expected:
         assert np.min(np.linalg.norm(image.vertices - vertex, axis=1)) < 1e-12
     projection = square.image(np.array([[1.0, 1.0]]))
-    assert np.allclose(np.sort(projection.vertices[:, 0]), [0.0, 2.0])
+    assert np.allclose(np.sort(projection.vertices[:, 0]), [0.0, 2.0], rtol=0.0, atol=1e-12)
 
 
 def test_lower_dimensional_polytopes_carry_equality_pairs() -> None:

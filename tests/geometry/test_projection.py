@@ -36,8 +36,8 @@ def test_projection_of_a_box_is_the_exact_hexagon() -> None:
     assert result.status == "bounded" and result.exact
     expected = {(-1.5, -1.3), (0.5, -1.3), (1.5, -0.7), (1.5, 1.3), (-0.5, 1.3), (-1.5, 0.7)}
     assert {tuple(np.round(v, 9)) for v in result.inner_polygon} == expected
-    assert result.inner_area == pytest.approx(7.2)
-    assert result.outer_area == pytest.approx(7.2)
+    assert result.inner_area == pytest.approx(7.2, rel=1e-9)
+    assert result.outer_area == pytest.approx(7.2, rel=1e-9)
 
 
 @settings(max_examples=8)
@@ -75,19 +75,21 @@ def test_generator_form_projects_a_triangle() -> None:
     R = np.array([[0.0, 2.0, 0.0, 0.5], [0.0, 0.0, 1.0, 0.2]])
     result = project_polytope(R, A_eq=np.ones((1, 4)), b_eq=[1.0], lower=0.0)
     assert result.exact
-    assert area(result.inner_polygon) == pytest.approx(1.0)
+    assert area(result.inner_polygon) == pytest.approx(1.0, rel=1e-9)
     assert result.inner_polygon.shape == (3, 2)
 
 
 def test_degenerate_and_pathological_sets_are_reported() -> None:
     """A point, a segment, an empty set and an unbounded projection each get their answer."""
     point = project_polytope(np.eye(2), A_eq=np.eye(2), b_eq=[1.0, 2.0])
-    assert point.status == "bounded" and np.allclose(point.inner_polygon, [[1.0, 2.0]])
+    assert point.status == "bounded" and np.allclose(
+        point.inner_polygon, [[1.0, 2.0]], rtol=0.0, atol=1e-9
+    )
     segment = project_polytope(
         np.eye(2, 3), A_eq=np.array([[1.0, -1.0, 0.0]]), b_eq=[0.0], lower=-1.0, upper=1.0
     )
-    assert np.allclose(segment.inner_polygon, [[-1.0, -1.0], [1.0, 1.0]])
-    assert np.allclose(segment.outer_polygon, [[-1.0, -1.0], [1.0, 1.0]])
+    assert np.allclose(segment.inner_polygon, [[-1.0, -1.0], [1.0, 1.0]], rtol=0.0, atol=1e-9)
+    assert np.allclose(segment.outer_polygon, [[-1.0, -1.0], [1.0, 1.0]], rtol=0.0, atol=1e-9)
     empty = project_polytope(np.eye(2), A_ub=np.array([[1.0, 0], [-1.0, 0]]), b_ub=[-1.0, -1.0])
     assert empty.status == "empty" and empty.inner_polygon.shape == (0, 2)
     unbounded = project_polytope(np.eye(2), lower=0.0)

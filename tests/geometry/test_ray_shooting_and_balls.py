@@ -63,8 +63,12 @@ def test_ray_lengths_in_a_cone_are_infinite_or_finite_as_they_must() -> None:
     assert compute_ray_length(cone, np.zeros(3), inside) == np.inf
     assert shooter.compute_ray_length(np.zeros(3), inside) == np.inf
     outward = cone.facets[0]
-    assert compute_ray_length(cone, inside, outward) == pytest.approx(-cone.facets[0] @ inside)
-    assert shooter.compute_ray_length(inside, outward) == pytest.approx(-cone.facets[0] @ inside)
+    assert compute_ray_length(cone, inside, outward) == pytest.approx(
+        -cone.facets[0] @ inside, rel=1e-12
+    )
+    assert shooter.compute_ray_length(inside, outward) == pytest.approx(
+        -cone.facets[0] @ inside, rel=1e-9
+    )
     assert compute_ray_length(cone, -inside, -inside) == -np.inf
     assert shooter.compute_ray_length(-inside, -inside) == -np.inf
 
@@ -73,7 +77,7 @@ def test_a_ray_that_enters_the_set_later_reports_its_exit() -> None:
     """From outside the unit square, shooting through it returns the far side."""
     square = Polytope.from_vertices(np.array([[0.0, 0], [1, 0], [1, 1], [0, 1]]))
     assert compute_ray_length(square, np.array([-1.0, 0.5]), np.array([1.0, 0.0])) == pytest.approx(
-        2.0
+        2.0, rel=1e-12
     )
     assert compute_ray_length(square, np.array([2.0, 0.5]), np.array([1.0, 0.0])) == -np.inf
 
@@ -98,7 +102,9 @@ def test_inner_ball_is_the_shortest_ray_shot(seed: int, d: int) -> None:
 def test_inner_radius_is_zero_outside_and_on_lower_dimensional_sets() -> None:
     """The radius is 0 outside and for a flat cone, 1/√3 inside a pyramid, inf in R^d."""
     cone = PolyhedralCone.from_rays(np.array([[1.0, 0, 1], [-1, 0, 1], [0, 1, 1], [0, -1, 1]]).T)
-    assert compute_inner_radius(cone, np.array([0.0, 0, 1])) == pytest.approx(1 / np.sqrt(3))
+    assert compute_inner_radius(cone, np.array([0.0, 0, 1])) == pytest.approx(
+        1 / np.sqrt(3), rel=1e-12
+    )
     assert compute_inner_radius(cone, np.array([0.0, 0, -1])) == 0.0
     flat = PolyhedralCone.from_rays(np.array([[1.0, 0, 1], [-1, 0, 1]]).T)
     assert compute_inner_radius(flat, np.array([0.0, 0, 1])) == 0.0
@@ -109,9 +115,12 @@ def test_chebyshev_ball_of_a_rectangle() -> None:
     """[0, 2] × [0, 1]: radius 0.5, centre height 0.5, centre x in [0.5, 1.5]."""
     rectangle = Polytope.from_vertices(np.array([[0.0, 0], [2, 0], [2, 1], [0, 1]]))
     ball = compute_chebyshev_ball(rectangle)
-    assert ball.radius == pytest.approx(0.5)
-    assert ball.center[1] == pytest.approx(0.5) and 0.5 - 1e-9 <= ball.center[0] <= 1.5 + 1e-9
-    assert compute_inner_radius(rectangle, ball.center) == pytest.approx(ball.radius)
+    assert ball.radius == pytest.approx(0.5, rel=1e-9)  # an LP: HiGHS's tolerance
+    assert (
+        ball.center[1] == pytest.approx(0.5, rel=1e-9)
+        and 0.5 - 1e-9 <= ball.center[0] <= 1.5 + 1e-9
+    )
+    assert compute_inner_radius(rectangle, ball.center) == pytest.approx(ball.radius, rel=1e-12)
     with pytest.raises(GeometryError, match="empty"):
         compute_chebyshev_ball(Polytope(np.zeros((0, 2))))
 
