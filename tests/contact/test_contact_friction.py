@@ -144,7 +144,7 @@ def test_edges_of_inner_lie_on_the_cone_and_faces_of_outer_touch_it(mu, edges):
         assert math.hypot(ray[0], ray[1]) == pytest.approx(mu * ray[2], rel=1e-12)
     outer = compute_friction_pyramid(mu, edges, "outer")
     # The face normal's angle with the axis is the cone's: cos = μ/√(1+μ²) along z.
-    assert np.allclose(-outer.halfspaces[:, 2], mu / math.sqrt(1.0 + mu * mu))
+    assert np.allclose(-outer.halfspaces[:, 2], mu / math.sqrt(1.0 + mu * mu), rtol=0.0, atol=1e-12)
 
 
 @given(mu=mus, edges=edge_counts, approximation=st.sampled_from(["inner", "outer"]))
@@ -156,7 +156,7 @@ def test_pyramid_v_and_h_forms_are_the_same_set(mu, edges, approximation):
     assert contains_all(reference, pyramid.rays)
     # Same facets: every cdd facet is one of ours (unit rows, same count).
     assert reference.shape == pyramid.halfspaces.shape
-    assert np.allclose(np.max(reference @ pyramid.halfspaces.T, axis=1), 1.0, atol=1e-9)
+    assert np.allclose(np.max(reference @ pyramid.halfspaces.T, axis=1), 1.0, atol=1e-9, rtol=0.0)
 
 
 def test_four_edge_pyramids_are_the_square_pyramids():
@@ -168,7 +168,7 @@ def test_four_edge_pyramids_are_the_square_pyramids():
     assert not inner.contains([mu / math.sqrt(2.0) * 1.001, 0.0, 1.0])
     assert outer.contains([mu, mu, 1.0])
     assert not outer.contains([mu * 1.001, 0.0, 1.0])
-    assert outer.pyramid_mu / math.sqrt(2.0) == pytest.approx(mu)
+    assert outer.pyramid_mu / math.sqrt(2.0) == pytest.approx(mu, rel=1e-12)
 
 
 def test_zero_friction_is_the_ray_of_pressure_forces():
@@ -178,13 +178,13 @@ def test_zero_friction_is_the_ray_of_pressure_forces():
     assert pyramid.contains([0.0, 0.0, 3.0])
     assert not pyramid.contains([1e-3, 0.0, 3.0])
     assert not pyramid.contains([0.0, 0.0, -1.0])
-    assert FrictionCone(0.0).distance([3.0, 4.0, 1.0]) == pytest.approx(5.0)
+    assert FrictionCone(0.0).distance([3.0, 4.0, 1.0]) == pytest.approx(5.0, rel=1e-12)
 
 
 def test_very_large_friction_tends_to_the_half_space():
     """μ = 1e8: nearly tangent forces are admitted, pulling forces are not, and facets stay unit."""
     pyramid = compute_friction_pyramid(1e8, 8, "inner")
-    assert np.allclose(np.linalg.norm(pyramid.halfspaces, axis=1), 1.0)
+    assert np.allclose(np.linalg.norm(pyramid.halfspaces, axis=1), 1.0, rtol=0.0, atol=1e-12)
     assert pyramid.contains([1.0, 0.5, 1e-6])
     assert not pyramid.contains([1.0, 0.0, -1e-6])
     assert FrictionCone(1e8).contains([1.0, 0.0, 1e-6])

@@ -26,7 +26,7 @@ def test_frictionless_point_cone_is_a_ray_along_the_normal():
     cone = Contact.frictionless((1.0, 2.0, 0.5), normal).wrench_cone()
     assert cone.approximation == "exact"
     assert cone.rays.shape == (6, 1)
-    assert np.allclose(cone.rays[:, 0], np.concatenate([normal, np.zeros(3)]))
+    assert np.allclose(cone.rays[:, 0], np.concatenate([normal, np.zeros(3)]), rtol=0.0, atol=1e-12)
     assert cone.contains(np.concatenate([2.0 * normal, np.zeros(3)]))
     assert not cone.contains(np.concatenate([-normal, np.zeros(3)]))
     assert not cone.contains([0.0, 0.8, 0.6, 0.0, 0.0, 0.0])
@@ -38,7 +38,7 @@ def test_frictionless_cone_at_another_point_carries_the_moment_arm():
     cone = Contact.frictionless(position, normal).wrench_cone(point=(0, 0, 0))
     expected = np.concatenate([normal, np.cross(position, normal)])
     assert cone.rays.shape == (6, 1)
-    assert np.allclose(cone.rays[:, 0], expected / np.linalg.norm(expected))
+    assert np.allclose(cone.rays[:, 0], expected / np.linalg.norm(expected), rtol=0.0, atol=1e-12)
 
 
 def test_zero_friction_coulomb_equals_frictionless():
@@ -126,9 +126,9 @@ def test_rectangle_placed_by_a_frame_follows_its_tangent():
 def test_contact_frame_from_normal_is_right_handed_with_z_along_the_normal():
     """ContactFrame.from_normal normalises the normal and builds a proper rotation."""
     frame = ContactFrame.from_normal((0, 0, 0), (0.0, 0.0, -2.0), tangent=(1.0, 1.0, 0.0))
-    assert np.allclose(frame.normal, [0, 0, -1])
-    assert np.allclose(frame.tangent, [1 / math.sqrt(2), 1 / math.sqrt(2), 0])
-    assert np.linalg.det(frame.rotation) == pytest.approx(1.0)
+    assert np.allclose(frame.normal, [0, 0, -1], rtol=0.0, atol=1e-12)
+    assert np.allclose(frame.tangent, [1 / math.sqrt(2), 1 / math.sqrt(2), 0], rtol=0.0, atol=1e-12)
+    assert np.linalg.det(frame.rotation) == pytest.approx(1.0, rel=1e-12)
 
 
 @pytest.mark.parametrize(
@@ -244,9 +244,9 @@ def test_force_generators_are_forces_at_points_and_couples(contact, edges, appro
     forces, points, couples = contact.compute_force_generators(edges, approximation)
     moments = np.cross(points - point, forces.T).T + couples
     expected = contact.compute_wrench_generators(point, edges, approximation)
-    assert np.allclose(np.vstack([forces, moments]), expected, atol=1e-12)
-    assert np.allclose(np.linalg.norm(forces, axis=0), 1.0)
+    assert np.allclose(np.vstack([forces, moments]), expected, atol=1e-12, rtol=0.0)
+    assert np.allclose(np.linalg.norm(forces, axis=0), 1.0, rtol=0.0, atol=1e-12)
     if contact.kind != "soft_finger":
         assert not np.any(couples)
     local = contact.compute_local_generators(edges, approximation)
-    assert np.allclose(contact.normal @ forces, local[2])
+    assert np.allclose(contact.normal @ forces, local[2], rtol=0.0, atol=1e-12)

@@ -49,7 +49,9 @@ def test_jacobians_match_finite_differences_of_the_contact_frames(seed):
     ):
         linear = (p_plus - p_minus) / (2 * STEP)
         angular = pin.log3(r_plus @ r_minus.T) / (2 * STEP)
-        assert np.allclose(jacobian @ v, np.concatenate([linear, angular]), atol=1e-6)
+        assert np.allclose(
+            jacobian @ v, np.concatenate([linear, angular]), atol=1e-8, rtol=0.0
+        )  # round-off ~1e-10
 
 
 @pytest.mark.parametrize("seed", [3, 4])
@@ -64,7 +66,9 @@ def test_drifts_match_finite_differences_of_the_jacobians(seed):
     for drift, j_plus, j_minus in zip(
         kinematics.drifts, plus.jacobians, minus.jacobians, strict=True
     ):
-        assert np.allclose(drift, (j_plus @ v - j_minus @ v) / (2 * STEP), atol=1e-5)
+        assert np.allclose(
+            drift, (j_plus @ v - j_minus @ v) / (2 * STEP), atol=1e-8, rtol=0.0
+        )  # round-off ~1e-9
 
 
 def test_generalized_contact_force_matches_pinocchio_rnea_with_external_forces():
@@ -85,7 +89,7 @@ def test_generalized_contact_force_matches_pinocchio_rnea_with_external_forces()
         external[joint] += data.oMi[joint].actInv(at_origin)
     zero = np.zeros(model.nv)
     expected = pin.rnea(model, data, q, zero, zero) - pin.rnea(model, data, q, zero, zero, external)
-    assert np.allclose(gamma, expected, atol=1e-10)
+    assert np.allclose(gamma, expected, atol=1e-10, rtol=0.0)
 
 
 def _frame_of(stance: Stance, placed_contact: Contact, kinematics) -> str:
@@ -112,7 +116,9 @@ def test_acceleration_constraints_select_the_transmitted_wrench_directions():
     assert A.shape == (14, model.nv) and b.shape == (14,)
     # For a point contact the rows span the linear rows of J (the chapter's selection, 3.23).
     span = kinematics.wrench_spans[1]
-    assert np.allclose(span[3:], 0.0) and np.allclose(span[:3].T @ span[:3], np.eye(3))
+    assert np.allclose(span[3:], 0.0, rtol=0.0, atol=1e-12) and np.allclose(
+        span[:3].T @ span[:3], np.eye(3), rtol=0.0, atol=1e-12
+    )
 
 
 @pytest.mark.parametrize(("index", "rows"), [(0, slice(0, 6)), (1, slice(0, 3))])
@@ -127,9 +133,9 @@ def test_accelerations_satisfying_the_constraints_keep_the_contact_still(index, 
     particular = np.linalg.lstsq(A, b, rcond=None)[0]
     null_space = np.linalg.svd(A)[2][A.shape[0] :].T
     acceleration = particular + null_space @ rng.normal(size=null_space.shape[1])
-    assert np.allclose(A @ acceleration, b, atol=1e-10)
+    assert np.allclose(A @ acceleration, b, atol=1e-10, rtol=0.0)
     contact_acceleration = kinematics.jacobians[0] @ acceleration + kinematics.drifts[0]
-    assert np.allclose(contact_acceleration[rows], 0.0, atol=1e-9)
+    assert np.allclose(contact_acceleration[rows], 0.0, atol=1e-9, rtol=0.0)
     assert np.linalg.norm(v) > 0.1 and np.linalg.norm(kinematics.drifts[0]) > 1e-3
 
 
@@ -154,7 +160,9 @@ def test_generalized_wrench_generators_are_the_jacobian_images_of_the_contact_ge
     generators = kinematics.compute_generalized_wrench_generators()
     contacts = kinematics.stance.contacts
     first = contacts[0].compute_wrench_generators()
-    assert np.allclose(generators[:, : first.shape[1]], kinematics.jacobians[0].T @ first)
+    assert np.allclose(
+        generators[:, : first.shape[1]], kinematics.jacobians[0].T @ first, rtol=0.0, atol=1e-12
+    )
     assert generators.shape[0] == model.nv
 
 
@@ -218,7 +226,7 @@ def test_planar_example_gamma_is_the_chapter_eq_3_28():
     first = np.array([[0, 0], [0, 1], [-1, 0], [0, 0]], dtype=float)
     second = np.array([[0, 0], [0, -1], [1, 0], [0, -1]], dtype=float)
     expected = first @ forces[0] + second @ forces[1]
-    assert np.allclose(_planar_gamma((0.0, 0.0, 0.0, -0.5), forces), expected, atol=1e-12)
+    assert np.allclose(_planar_gamma((0.0, 0.0, 0.0, -0.5), forces), expected, atol=1e-12, rtol=0.0)
 
 
 def test_planar_example_gamma_matches_the_chapter_jacobians_at_any_configuration():
@@ -238,4 +246,4 @@ def test_planar_example_gamma_matches_the_chapter_jacobians_at_any_configuration
         contact_jacobian_chapter(model, data, q, frame).T @ np.array([0.0, *force])
         for frame, force in zip(("c1", "c2"), forces, strict=True)
     )
-    assert np.allclose(_planar_gamma(q_chapter, forces), expected, atol=1e-12)
+    assert np.allclose(_planar_gamma(q_chapter, forces), expected, atol=1e-12, rtol=0.0)

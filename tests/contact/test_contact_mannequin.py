@@ -29,8 +29,8 @@ def test_site_contact_takes_the_site_shape_and_frame(mannequin):
     contact = Contact.at_site(mannequin, "l_sole", 0.7)
     site = mannequin.contact_sites["l_sole"]
     assert contact.kind == "rectangle" and contact.body_frame == site.frame
-    assert contact.half_length == pytest.approx(site.half_length)
-    assert contact.half_width == pytest.approx(site.half_width)
+    assert contact.half_length == pytest.approx(site.half_length, rel=1e-12)
+    assert contact.half_width == pytest.approx(site.half_width, rel=1e-12)
     assert Contact.at_site(mannequin, "l_grasp", 0.9).kind == "point"
 
 
@@ -42,8 +42,8 @@ def test_site_contact_frame_follows_the_posture(mannequin):
     placement = dynamics.frame_placement(
         mannequin.model, mannequin.create_data(), q, mannequin.contact_sites["l_sole"].frame
     )
-    assert np.allclose(placed.position, placement.translation)
-    assert np.allclose(placed.frame.rotation, placement.rotation)
+    assert np.allclose(placed.position, placement.translation, rtol=0.0, atol=1e-12)
+    assert np.allclose(placed.frame.rotation, placement.rotation, rtol=0.0, atol=1e-12)
     standing = build_stance_kinematics(mannequin, mannequin.posture("standing"), stance)
     assert np.linalg.norm(standing.stance.contacts[0].position - placed.position) > 0.05
 
@@ -79,7 +79,9 @@ def test_gamma_matches_pinocchio_on_the_mannequin(mannequin):
         external[joint] += data.oMi[joint].actInv(at_origin)
     zero = np.zeros(model.nv)
     expected = pin.rnea(model, data, q, zero, zero) - pin.rnea(model, data, q, zero, zero, external)
-    assert np.allclose(kinematics.compute_generalized_contact_force(wrenches), expected, atol=1e-9)
+    assert np.allclose(
+        kinematics.compute_generalized_contact_force(wrenches), expected, atol=1e-9, rtol=0.0
+    )
 
 
 def test_unknown_site_raises_with_the_known_names(mannequin):

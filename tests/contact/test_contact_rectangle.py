@@ -57,7 +57,7 @@ def test_closed_form_has_the_same_sixteen_facets_as_cdd():
     reference = compute_halfspaces_with_cdd(_corner_pyramid_generators(pyramid_mu))
     closed_form = compute_rectangle_halfspaces(HALF_LENGTH, HALF_WIDTH, pyramid_mu)
     assert reference.shape == closed_form.shape == (16, 6)
-    assert np.allclose(np.max(reference @ closed_form.T, axis=1), 1.0, atol=1e-9)
+    assert np.allclose(np.max(reference @ closed_form.T, axis=1), 1.0, atol=1e-9, rtol=0.0)
 
 
 def test_a_sign_error_in_tau_bounds_would_be_detected():
@@ -85,10 +85,15 @@ def test_rectangle_contact_uses_the_inner_pyramid_by_default():
     cone = contact.wrench_cone()
     assert cone.approximation == "inner"
     expected = compute_rectangle_halfspaces(HALF_LENGTH, HALF_WIDTH, MU / math.sqrt(2.0))
-    assert np.allclose(cone.halfspaces, expected)
+    assert np.allclose(cone.halfspaces, expected, rtol=0.0, atol=1e-12)
     outer = contact.wrench_cone(approximation="outer")
     assert outer.approximation == "outer"
-    assert np.allclose(outer.halfspaces, compute_rectangle_halfspaces(HALF_LENGTH, HALF_WIDTH, MU))
+    assert np.allclose(
+        outer.halfspaces,
+        compute_rectangle_halfspaces(HALF_LENGTH, HALF_WIDTH, MU),
+        rtol=0.0,
+        atol=1e-12,
+    )
 
 
 def test_closed_form_matches_the_general_polygon_path():

@@ -102,8 +102,8 @@ def test_transporting_to_another_point_and_back_is_the_identity(seed, point):
     """Transporting a cone to a point and back gives back its facets and rays."""
     cone = _random_stance(seed).contact_wrench_cone(point=(0.2, -0.1, 0.0))
     back = cone.transported_to(point).transported_to((0.2, -0.1, 0.0))
-    assert np.allclose(back.halfspaces, cone.halfspaces, atol=1e-12)
-    assert np.allclose(back.rays, cone.rays, atol=1e-12)
+    assert np.allclose(back.halfspaces, cone.halfspaces, atol=1e-12, rtol=0.0)
+    assert np.allclose(back.rays, cone.rays, atol=1e-12, rtol=0.0)
 
 
 @settings(max_examples=25)
@@ -130,7 +130,7 @@ def test_rigid_motion_of_the_stance_moves_the_cone_by_the_adjoint(seed):
     point = rng.uniform(-0.5, 0.5, size=3)
     moved = stance.moved(rotation, translation).contact_wrench_cone(rotation @ point + translation)
     expected = stance.contact_wrench_cone(point).moved(rotation, translation)
-    assert np.allclose(moved.point, expected.point)
+    assert np.allclose(moved.point, expected.point, rtol=0.0, atol=1e-12)
     assert contains_all(moved.halfspaces, expected.rays)
     assert contains_all(expected.halfspaces, moved.rays)
 
@@ -224,13 +224,13 @@ def test_generators_carry_points_and_normal_force_rows():
     )
     generators = stance.compute_generators()
     moments = np.cross(generators.application_points, generators.force_directions.T).T
-    assert np.allclose(generators.wrench_generators[3:], moments)
+    assert np.allclose(generators.wrench_generators[3:], moments, rtol=0.0, atol=1e-12)
     assert generators.wrench_generators.shape == (6, 20)
     assert np.array_equal(generators.contact_index, [0] * 16 + [1] * 4)
     weights = np.ones(20)
     normal = generators.normal_force_matrix @ weights
-    assert normal[0] == pytest.approx(np.sum(generators.force_directions[2, :16]))
-    assert normal[1] == pytest.approx(np.sum(-generators.force_directions[0, 16:]))
+    assert normal[0] == pytest.approx(np.sum(generators.force_directions[2, :16]), rel=1e-12)
+    assert normal[1] == pytest.approx(np.sum(-generators.force_directions[0, 16:]), rel=1e-12)
     assert generators.max_normal_force.tolist() == [500.0, np.inf]
 
 
@@ -244,7 +244,7 @@ def test_support_polygon_of_two_feet_is_the_hull_of_their_corners():
     expected = {(round(x, 9), round(y, 9)) for x, y in corners[hull.vertices]}
     assert {(round(x, 9), round(y, 9)) for x, y in polygon.vertices} == expected
     assert polygon.vertices.shape == (6, 2)  # two inner corners of the staggered feet are on it
-    assert np.allclose(polygon.plane_normal, [0, 0, 1])
+    assert np.allclose(polygon.plane_normal, [0, 0, 1], rtol=0.0, atol=1e-12)
 
 
 def test_support_polygon_of_non_coplanar_contacts_is_refused_with_the_reason():
@@ -281,7 +281,7 @@ def test_contains_rejects_a_wrench_of_the_wrong_shape():
 def test_support_polygon_of_one_point_and_of_two_points_are_degenerate_polygons():
     """One contact point gives a 1-vertex polygon, two give a segment (2 vertices)."""
     single = Stance([Contact.point((0.2, 0.1, 0.0), (0, 0, 1), 0.5)]).support_polygon()
-    assert np.allclose(single.vertices, [[0.2, 0.1]])
+    assert np.allclose(single.vertices, [[0.2, 0.1]], rtol=0.0, atol=1e-12)
     pair = Stance(
         [
             Contact.point((0.0, 0.0, 0.0), (0, 0, 1), 0.5),
@@ -303,9 +303,11 @@ def test_soft_finger_generators_carry_their_torsion_as_couples():
     generators = stance.compute_generators(point=(0.1, 0.1, 0.1))
     finger = generators.contact_index == 0
     normal_force = generators.force_directions[2, finger]
-    assert np.allclose(np.abs(generators.couples[2, finger]), xi * normal_force)
-    assert np.allclose(generators.couples[:2, finger], 0.0)
-    assert np.allclose(generators.couples[:, ~finger], 0.0)
+    assert np.allclose(
+        np.abs(generators.couples[2, finger]), xi * normal_force, rtol=0.0, atol=1e-12
+    )
+    assert np.allclose(generators.couples[:2, finger], 0.0, rtol=0.0, atol=1e-12)
+    assert np.allclose(generators.couples[:, ~finger], 0.0, rtol=0.0, atol=1e-12)
 
 
 def test_contact_built_directly_must_have_the_vertex_count_of_its_kind():

@@ -42,7 +42,7 @@ def test_the_saddle_is_coplanar_just_below_the_tolerance_and_refused_just_above(
     polygon = below.support_polygon()
     assert below.is_coplanar()
     assert polygon.height == pytest.approx(0.999 * COPLANARITY_TOLERANCE, rel=1e-9)
-    assert np.allclose(polygon.plane_normal, [0.0, 0.0, 1.0], atol=1e-12)
+    assert np.allclose(polygon.plane_normal, [0.0, 0.0, 1.0], atol=1e-12, rtol=0.0)
     assert polygon.vertices.tolist() == [[-0.2, -0.2], [0.2, -0.2], [0.2, 0.2], [-0.2, 0.2]]
     above = _saddle(1.001 * COPLANARITY_TOLERANCE)
     assert not above.is_coplanar()
@@ -59,7 +59,7 @@ def test_a_sole_tilted_by_58_micrometres_keeps_its_support_polygon() -> None:
     ground = points[:, :2]
     qhull = ground[ConvexHull(ground).vertices]
     start = min(range(qhull.shape[0]), key=lambda i: (qhull[i, 1], qhull[i, 0]))
-    assert np.allclose(polygon.vertices, np.roll(qhull, -start, axis=0), atol=1e-12)
+    assert np.allclose(polygon.vertices, np.roll(qhull, -start, axis=0), atol=1e-12, rtol=0.0)
     com = np.array([0.03, 0.0, 0.9])  # [m]
     facets = ConvexHull(ground).equations  # n·x + offset ≤ 0 inside, unit n
     expected = float(np.min(-(facets[:, :2] @ com[:2] + facets[:, 2])))
@@ -91,9 +91,11 @@ def test_a_ramp_gives_the_hull_of_the_ground_projections_and_its_normal() -> Non
         ]
     )
     polygon = stance.support_polygon()
-    assert np.allclose(polygon.plane_normal, normal, atol=1e-12)
+    assert np.allclose(polygon.plane_normal, normal, atol=1e-12, rtol=0.0)
     assert polygon.height <= 1e-15
-    assert np.allclose(polygon.vertices, [[0.0, 0.0], [0.3, 0.0], [0.3, 0.2], [0.0, 0.2]])
+    assert np.allclose(
+        polygon.vertices, [[0.0, 0.0], [0.3, 0.0], [0.3, 0.2], [0.0, 0.2]], rtol=0.0, atol=1e-12
+    )
 
 
 def test_a_line_contact_with_a_point_just_above_it_is_a_segment_not_a_vertical_plane() -> None:
@@ -105,8 +107,10 @@ def test_a_line_contact_with_a_point_just_above_it_is_a_segment_not_a_vertical_p
         ]
     )
     polygon = stance.support_polygon()
-    assert np.allclose(polygon.plane_normal, [0.0, 0.0, 1.0])
-    assert polygon.height == pytest.approx(0.5e-3 * 2.0 / 3.0)  # off the centroid's height
+    assert np.allclose(polygon.plane_normal, [0.0, 0.0, 1.0], rtol=0.0, atol=1e-12)
+    assert polygon.height == pytest.approx(
+        0.5e-3 * 2.0 / 3.0, rel=1e-12
+    )  # off the centroid's height
     assert polygon.vertices.tolist() == [[0.0, 0.0], [0.4, 0.0]]
 
 
