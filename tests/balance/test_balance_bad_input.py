@@ -171,6 +171,6 @@ def test_a_stance_held_back_by_force_bounds_gives_the_true_reason() -> None:
         warnings.simplefilter("ignore", UserWarning)  # the region ignores the bounds, and says so
         report = analyze(bounded, MASS, COM)
     assert report.statically_balanced is False
-    assert report.com_margin == pytest.approx(0.1)
+    assert report.com_margin == pytest.approx(0.1, rel=1e-12)
     assert "normal-force bounds" in report.reason
     assert "outside" not in report.reason

@@ -82,7 +82,7 @@ def test_a_planar_stance_on_the_ground_never_closes(points, mu, height):
     assert not _is_in_cone(generators, -force.certificate)
     normals = balance.compute_normal_generators(stance, form.point)
     assert np.min(normals.T @ form.certificate) >= -1e-9
-    assert np.linalg.norm(form.certificate) == pytest.approx(1.0)
+    assert np.linalg.norm(form.certificate) == pytest.approx(1.0, rel=1e-12)
 
 
 def test_box_on_the_ground_escapes_upward():

@@ -71,7 +71,7 @@ def test_the_exact_region_lies_between_the_inner_and_outer_pyramid_regions(make_
         assert signed_distance(outer, vertex) >= -CONTAINMENT_TOLERANCE
     assert area(inner) <= area(exact.vertices) <= area(exact.outer) <= area(outer)
     gap = (area(exact.outer) - area(exact.vertices)) / area(exact.vertices)
-    assert exact.area_gap == pytest.approx(gap)
+    assert exact.area_gap == pytest.approx(gap, rel=1e-12)
     assert exact.area_gap <= EXACT_REGION_AREA_TOLERANCE
 
 

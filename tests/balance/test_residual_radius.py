@@ -118,7 +118,7 @@ def test_radius_matches_brute_force_ray_shots_from_both_sides(length_scale):
     for u in directions[:30]:
         assert _inside(generators, wrench + 0.99 * radius * (unscale @ u))
     nearest = result.nearest_boundary_direction
-    assert np.linalg.norm(np.linalg.solve(unscale, nearest)) == pytest.approx(1.0)
+    assert np.linalg.norm(np.linalg.solve(unscale, nearest)) == pytest.approx(1.0, rel=1e-12)
     assert _shoot(generators, wrench, nearest) == pytest.approx(radius, rel=1e-6)
     assert not _inside(generators, wrench + 1.01 * radius * nearest)
 
@@ -198,7 +198,7 @@ def test_body_metric_of_an_isotropic_body_is_the_radius_of_gyration_scale():
     com = np.array([0.02, 0.0, 0.3])
     gyration = 0.17  # [m]
     inertia = MASS * gyration**2 * np.eye(3)
-    assert balance.compute_radius_of_gyration(MASS, inertia) == pytest.approx(gyration)
+    assert balance.compute_radius_of_gyration(MASS, inertia) == pytest.approx(gyration, rel=1e-12)
     point = np.zeros(3)
     body = balance.body_metric_residual_radius(
         stance, _rest_wrench(com, point), point, MASS, com, inertia

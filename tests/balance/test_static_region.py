@@ -268,7 +268,7 @@ def test_a_two_sided_frictional_grasp_holds_the_weight_anywhere() -> None:
     with pytest.warns(UserWarning, match="unbounded"):
         region = compute_static_com_region(stance)
     assert region.status == "unbounded"
-    assert np.max(np.abs(region.vertices)) == pytest.approx(100.0)
+    assert np.max(np.abs(region.vertices)) == pytest.approx(100.0, rel=1e-12)
     # beyond the clipping square the answer still comes from the LP: balanced
     assert balance.is_statically_balanced(stance, 10.0, [150.0, -40.0, 1.0])
 

@@ -38,11 +38,15 @@ def test_captured_pendulum_has_a_fixed_xcom() -> None:
 
 def test_margin_sign_inside_on_and_outside() -> None:
     """The margin is +distance inside, 0 on the boundary, -distance outside."""
-    assert balance.margin_of_stability(np.array([0.0, 0.0, 1.0]), SQUARE) == pytest.approx(0.1)
+    assert balance.margin_of_stability(np.array([0.0, 0.0, 1.0]), SQUARE) == pytest.approx(
+        0.1, rel=1e-12
+    )
     assert balance.margin_of_stability(np.array([0.1, 0.03]), SQUARE) == pytest.approx(
         0.0, abs=1e-15
     )
-    assert balance.margin_of_stability(np.array([0.13, 0.0]), SQUARE) == pytest.approx(-0.03)
+    assert balance.margin_of_stability(np.array([0.13, 0.0]), SQUARE) == pytest.approx(
+        -0.03, rel=1e-12
+    )
 
 
 def test_bad_leg_length_and_shapes_are_rejected() -> None:
