@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import clarabel
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy import sparse
 
 from poise.balance.force_distribution import solve_force_distribution
 from poise.contact import Contact, FrictionCone, Stance
@@ -86,3 +90,69 @@ def test_soft_finger_torsion_carries_a_vertical_moment() -> None:
         np.testing.assert_allclose(distribution.moments.sum(axis=0), [0, 0, 1.5], atol=1e-5)
         too_much = solve_force_distribution(stance, wrench * [1, 1, 1, 1, 1, 2], friction=friction)
         assert not too_much.feasible, friction
+
+
+def _least_norm_with_clarabel(stance: Stance, wrench: np.ndarray, point: np.ndarray):
+    """Independent QP: min ½ Σ ‖f_p‖² over point forces in 4-edge inner pyramids,
+    |f·t|, |f·b| ≤ (μ/√2) f·n in each contact's frame (t, b, n), transmitting ``wrench``
+    at ``point``. Clarabel on the forces themselves, not on the generators' weights."""
+    points, frames, mus = [], [], []
+    for contact in stance.contacts:
+        for position in contact.points:
+            points.append(position)
+            frames.append(contact.frame.rotation)
+            mus.append(contact.mu)
+    count = len(points)
+    equality = np.zeros((6, 3 * count))
+    rows = []
+    for index, (position, rotation, mu) in enumerate(zip(points, frames, mus, strict=True)):
+        block = slice(3 * index, 3 * index + 3)
+        x, y, z = np.asarray(position) - point
+        equality[:3, block] = np.eye(3)
+        equality[3:, block] = np.array([[0, -z, y], [z, 0, -x], [-y, x, 0]])
+        tangent, bitangent, normal = rotation.T
+        for axis in (tangent, bitangent):
+            for sign in (1.0, -1.0):
+                row = np.zeros(3 * count)
+                row[block] = sign * axis - mu / np.sqrt(2.0) * normal
+                rows.append(row)
+    settings = clarabel.DefaultSettings()
+    settings.verbose = False
+    settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = 1e-12
+    A = sparse.csc_matrix(np.vstack([equality, np.array(rows)]))
+    b = np.concatenate([wrench, np.zeros(len(rows))])
+    cones = [clarabel.ZeroConeT(6), clarabel.NonnegativeConeT(len(rows))]
+    P = sparse.csc_matrix(np.eye(3 * count))
+    solution = clarabel.DefaultSolver(P, np.zeros(3 * count), A, b, cones, settings).solve()
+    assert str(solution.status) == "Solved"
+    return np.array(points), np.array(solution.x).reshape(count, 3)
+
+
+@settings(max_examples=15, deadline=None)
+@given(
+    com_xy=st.tuples(st.floats(-0.15, 0.15), st.floats(-0.07, 0.07)),
+    push=st.tuples(st.floats(-0.2, 0.2), st.floats(-0.2, 0.2)),
+    mu=st.floats(0.3, 1.5),
+    wall=st.booleans(),
+)
+def test_the_least_norm_forces_are_those_of_an_independent_qp(com_xy, push, mu, wall) -> None:
+    """Random CoM, horizontal push and μ on the box (and a wall point): ProxSuite's forces
+    equal Clarabel's least-norm forces to 1e-6 of the weight, point by point.
+
+    Every case is feasible (push ≤ 0.2 W ≤ μ/√2 W at ground level, CoM over the box);
+    the optimum of this strictly convex QP is unique, so the forces must agree."""
+    contacts = [Contact.point([x, y, 0.0], [0, 0, 1], mu) for x, y in CORNERS]
+    if wall:
+        contacts.append(Contact.point([0.5, 0.0, 0.8], [-1.0, 0.0, 0.0], mu))
+    stance = Stance(contacts)
+    weight = 700.0  # [N]
+    wrench = _weight_wrench(np.array([com_xy[0], com_xy[1], 0.9]), weight)
+    wrench[:2] += weight * np.array(push)  # a horizontal push at the origin, supplied too
+    distribution = solve_force_distribution(stance, wrench, friction="pyramid", edges=4)
+    points, expected = _least_norm_with_clarabel(stance, wrench, np.zeros(3))
+    assert distribution.feasible
+    order = [
+        int(np.argmin(np.linalg.norm(distribution.points - position, axis=1)))
+        for position in points
+    ]
+    np.testing.assert_allclose(distribution.forces[order], expected, rtol=0.0, atol=1e-6 * weight)
