@@ -11,7 +11,7 @@ import pinocchio as pin
 import pytest
 
 from poise.errors import ModelError
-from poise.model import Mannequin, export_mjcf, load_urdf
+from poise.model import Mannequin, export_mjcf, load_mjcf, load_urdf
 from poise.model.mjcf import mujoco_qpos
 
 BIPED = """<?xml version="1.0"?>
@@ -132,3 +132,106 @@ def test_inertia_breaking_the_triangle_inequality_is_named_at_export(tmp_path: P
     mannequin = load_urdf(path, contact_sites=SOLES)
     with pytest.raises(ModelError, match=r"body 'arm': principal moments .* triangle inequality"):
         export_mjcf(mannequin, tmp_path / "b.xml")
+
+
+def _with_arm_joint(path: Path, kind: str, limit: str, extra: str = "") -> Path:
+    text = _write_biped(path).read_text(encoding="utf-8")
+    text = text.replace(
+        'type="revolute">\n    <origin xyz="0 0.2 0.4"',
+        f'type="{kind}">\n    <origin xyz="0 0.2 0.4"',
+    )
+    text = text.replace('<limit lower="-1.0" upper="1" effort="10" velocity="5"/>', limit)
+    path.write_text(text.replace("</robot>", extra + "</robot>"), encoding="utf-8")
+    return path
+
+
+HAND = """
+  <link name="hand"/>
+  <joint name="finger" type="revolute">
+    <origin xyz="0 0 -0.4"/><parent link="arm"/><child link="hand"/>
+    <axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="1" velocity="5"/>{mimic}
+  </joint>
+"""
+
+
+def test_joints_poise_does_not_model_are_named_with_the_fix(tmp_path: Path) -> None:
+    """Continuous, multi-DoF, mimic and massless joints and limits URDF lacks raise
+    ModelError naming the joint and the remedy instead of loading a wrong model."""
+    path = tmp_path / "b.urdf"
+    cases = {
+        ("continuous", '<limit effort="10" velocity="5"/>', ""): (
+            r"joint 'shoulder' is continuous .* lock_joints=\['shoulder'\]"
+        ),
+        ("floating", "", ""): r"joint 'shoulder' .* has 6 DoF; .* lock_joints=\['shoulder'\]",
+        ("revolute", '<limit effort="10" velocity="5"/>', ""): (
+            r"URDF joint 'shoulder' \(revolute\) has no lower, upper in its <limit>"
+        ),
+        ("revolute", '<limit lower="-1" upper="1" velocity="5"/>', ""): (
+            r"URDF joint 'shoulder' \(revolute\) has no effort in its <limit>"
+        ),
+        ("revolute", '<limit lower="-1" upper="1" effort="10" velocity="5"/>', HAND.format(
+            mimic='<mimic joint="shoulder" multiplier="2"/>')): (
+            r"URDF joints \['finger'\] mimic other joints .* lock_joints=\['finger'\]"
+        ),
+        ("revolute", '<limit lower="-1" upper="1" effort="10" velocity="5"/>', HAND.format(
+            mimic="")): r"joints \['finger'\] move no mass .* lock_joints=\['finger'\]",
+    }  # fmt: skip
+    for (kind, limit, extra), message in cases.items():
+        _with_arm_joint(path, kind, limit, extra)
+        with pytest.raises(ModelError, match=message):
+            load_urdf(path, contact_sites=SOLES)
+
+
+def test_locked_joints_keep_mass_and_frames(tmp_path: Path) -> None:
+    """lock_joints fixes joints at a value: the reduced model has the full model's mass,
+    CoM and frame placements at that value (Pinocchio on the full model as reference)."""
+    path = _with_arm_joint(
+        tmp_path / "b.urdf",
+        "continuous",
+        '<limit effort="10" velocity="5"/>',
+        HAND.format(mimic='<mimic joint="shoulder" multiplier="2"/>'),
+    )
+    mannequin = load_urdf(path, contact_sites=SOLES, lock_joints={"shoulder": 0.7, "finger": -0.2})
+    assert mannequin.joint_names == ("left_hip_pitch", "right_hip_pitch")
+    assert (mannequin.nq, mannequin.nv) == (9, 8)
+    full = pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())
+    assert mannequin.mass == pytest.approx(pin.computeTotalMass(full))
+    q_full = pin.neutral(full)
+    shoulder = full.joints[full.getJointId("shoulder")]
+    q_full[shoulder.idx_q : shoulder.idx_q + 2] = (np.cos(0.7), np.sin(0.7))
+    q_full[full.joints[full.getJointId("finger")].idx_q] = -0.2
+    q_full[full.joints[full.getJointId("left_hip_pitch")].idx_q] = 0.3
+    q = mannequin.neutral_configuration()
+    q[mannequin.joint("left_hip_pitch").idx_q] = 0.3
+    data_full = full.createData()
+    pin.framesForwardKinematics(full, data_full, q_full)
+    data = mannequin.create_data()
+    pin.framesForwardKinematics(mannequin.model, data, q)
+    for frame in ("hand", "left_foot_link", "arm"):
+        expected = data_full.oMf[full.getFrameId(frame)]
+        actual = data.oMf[mannequin.frame_id(frame)]
+        np.testing.assert_allclose(actual.homogeneous, expected.homogeneous, atol=1e-12)
+    np.testing.assert_allclose(
+        pin.centerOfMass(mannequin.model, data, q), pin.centerOfMass(full, data_full, q_full),
+        atol=1e-12,
+    )  # fmt: skip
+    with pytest.raises(ModelError, match=r"lock_joints: unknown joint 'elbow'; joints are"):
+        load_urdf(path, lock_joints=["elbow", "shoulder", "finger"])
+    with pytest.raises(ModelError, match=r"lock_joints: joint 'finger' at 2.0 is outside"):
+        load_urdf(path, lock_joints={"shoulder": 0.0, "finger": 2.0})
+
+
+def test_mjcf_loads_with_locked_joints(tmp_path: Path) -> None:
+    """load_mjcf takes lock_joints too: the locked arm keeps its mass in the total."""
+    mannequin = load_urdf(_write_biped(tmp_path / "b.urdf"), contact_sites=SOLES)
+    exported = export_mjcf(mannequin, tmp_path / "b.xml")
+    loaded = load_mjcf(exported, lock_joints={"shoulder": 0.5})
+    assert loaded.joint_names == ("left_hip_pitch", "right_hip_pitch")
+    assert loaded.mass == pytest.approx(mannequin.mass)
+    q = mannequin.neutral_configuration()
+    q[mannequin.joint("shoulder").idx_q] = 0.5
+    com = pin.centerOfMass(mannequin.model, mannequin.create_data(), q)
+    com_locked = pin.centerOfMass(
+        loaded.model, loaded.create_data(), loaded.neutral_configuration()
+    )
+    np.testing.assert_allclose(com_locked, com, atol=1e-9)

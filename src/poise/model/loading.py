@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any, Final
 
@@ -21,9 +21,20 @@ import pinocchio as pin
 from poise.errors import ModelError
 from poise.model.mannequin import ContactSite, Joint, Mannequin, Segment
 
-__all__ = ["SiteSpec", "export_path", "joint_axis", "mannequin_from_model", "primary_body_frame"]
+__all__ = [
+    "JointLocks",
+    "SiteSpec",
+    "export_path",
+    "joint_axis",
+    "lock_model_joints",
+    "mannequin_from_model",
+    "massless_joints",
+    "primary_body_frame",
+]
 
 SiteSpec = ContactSite | Mapping[str, Any]
+JointLocks = Mapping[str, float] | Sequence[str]
+"""Joints to fix: names (fixed at 0) or name → value [rad, or m for a prismatic joint]."""
 MASSLESS: Final[float] = 1e-12  # [kg], a body lighter than this is no segment
 INERTIA_TOLERANCE: Final[float] = 1e-9  # [-], relative to the largest principal moment
 INERTIA_FLOOR: Final[float] = 1e-12  # [kg·m²], a moment above −this is rounding (1 g, 0.03 mm)
@@ -56,6 +67,97 @@ def joint_axis(joint_model: pin.JointModel) -> tuple[str, np.ndarray]:
         f"joint type {name} is not supported: poise handles a free-flyer root and "
         "one-DoF revolute or prismatic joints"
     )
+
+
+def _lock_hint(names: Sequence[str]) -> str:
+    return f"lock_joints={list(names)!r}"
+
+
+def _check_joint_kind(model: pin.Model, joint_id: int) -> None:
+    """Raise :class:`ModelError` naming joint ``joint_id`` unless it is a one-DoF joint."""
+    joint_model = model.joints[joint_id]
+    name = str(model.names[joint_id])
+    if joint_model.nq == 2 and joint_model.nv == 1:
+        raise ModelError(
+            f"joint {name!r} is continuous (unbounded, {joint_model.shortname()} with "
+            "q = (cos θ, sin θ)), which poise does not model; give it type 'revolute' and "
+            f"<limit lower upper> in the file, or fix it with {_lock_hint([name])}"
+        )
+    if joint_model.nv != 1:
+        raise ModelError(
+            f"joint {name!r} ({joint_model.shortname()}) has {joint_model.nv} DoF; poise "
+            "handles a free-flyer root and one-DoF joints only: split it into one-DoF "
+            f"joints in the file, or fix it with {_lock_hint([name])}"
+        )
+    try:
+        joint_axis(joint_model)
+    except ModelError as error:
+        raise ModelError(f"joint {name!r}: {error}; or fix it with {_lock_hint([name])}") from None
+
+
+def massless_joints(model: pin.Model) -> list[str]:
+    """Return the joints (root excluded) that move no mass [kg]: their subtree is massless."""
+    data = model.createData()
+    pin.computeSubtreeMasses(model, data)
+    return [
+        str(model.names[joint_id])
+        for joint_id in range(2, model.njoints)
+        if float(data.mass[joint_id]) <= MASSLESS
+    ]
+
+
+def _lock_value(model: pin.Model, name: str, value: Any) -> tuple[int, float]:
+    if not model.existJointName(name) or model.getJointId(name) <= 1:
+        movable = [str(model.names[j]) for j in range(2, model.njoints)]
+        raise ModelError(f"lock_joints: unknown joint {name!r}; joints are {movable}")
+    joint_id = int(model.getJointId(name))
+    try:
+        angle = float(value)
+    except (TypeError, ValueError):
+        raise ModelError(f"lock_joints: joint {name!r} needs a number, got {value!r}") from None
+    joint_model = model.joints[joint_id]
+    if joint_model.nq == 1:
+        lower = float(model.lowerPositionLimit[joint_model.idx_q])
+        upper = float(model.upperPositionLimit[joint_model.idx_q])
+        if not (math.isfinite(angle) and lower <= angle <= upper):
+            raise ModelError(
+                f"lock_joints: joint {name!r} at {angle!r} is outside its range "
+                f"[{lower:.6g}, {upper:.6g}]; give a value in range"
+            )
+    elif not math.isfinite(angle):
+        raise ModelError(f"lock_joints: joint {name!r} needs a finite value, got {angle!r}")
+    return joint_id, angle
+
+
+def lock_model_joints(model: pin.Model, lock: JointLocks) -> pin.Model:
+    """Return ``model`` with the joints of ``lock`` fixed (Pinocchio's ``buildReducedModel``).
+
+    ``lock`` names joints fixed at 0, or maps names to the value they are fixed at
+    [rad, or m for a prismatic joint]; a continuous joint takes its angle θ [rad].
+    The links of a locked joint join its parent's body, masses and frames kept.
+    Raises :class:`ModelError` for an unknown joint or a value out of range.
+    """
+    if isinstance(lock, str):
+        raise ModelError(f"lock_joints must be a list of joint names or a mapping, got {lock!r}")
+    values = dict(lock) if isinstance(lock, Mapping) else dict.fromkeys(lock, 0.0)
+    if not values:
+        return model
+    reference = pin.neutral(model)
+    joint_ids = []
+    for name, value in values.items():
+        joint_id, angle = _lock_value(model, str(name), value)
+        joint_model = model.joints[joint_id]
+        if joint_model.nq == 2:
+            reference[joint_model.idx_q : joint_model.idx_q + 2] = (
+                math.cos(angle),
+                math.sin(angle),
+            )
+        else:
+            reference[joint_model.idx_q : joint_model.idx_q + joint_model.nq] = angle
+        joint_ids.append(joint_id)
+    reduced = pin.buildReducedModel(model, sorted(joint_ids), reference)
+    reduced.name = model.name
+    return reduced
 
 
 def is_identity(placement: pin.SE3) -> bool:
@@ -184,10 +286,7 @@ def mannequin_from_model(
         joint_model = model.joints[joint_id]
         name = str(model.names[joint_id])
         if joint_id > 1:
-            if joint_model.nv != 1:
-                raise ModelError(
-                    f"joint {name!r} has {joint_model.nv} DoF; poise handles one-DoF joints only"
-                )
+            _check_joint_kind(model, joint_id)
             kind, axis = joint_axis(joint_model)
             effort = float(model.effortLimit[joint_model.idx_v])
             joints.append(
@@ -225,6 +324,13 @@ def mannequin_from_model(
         raise ModelError(
             f"model {model.name!r} has no body with a positive mass; give its links "
             "<inertial> masses (URDF) or bodies masses (MJCF)"
+        )
+    massless = massless_joints(model)
+    if massless:
+        raise ModelError(
+            f"joints {massless} move no mass (their links and all links beyond are "
+            "massless), so the mass matrix is singular and no engine can simulate them; "
+            f"give those links masses, or fix the joints with {_lock_hint(massless)}"
         )
     sites = {name: _site(name, spec) for name, spec in (contact_sites or {}).items()}
     return Mannequin(

@@ -38,9 +38,11 @@ import pinocchio as pin
 from poise.errors import ModelError
 from poise.model.composite_joints import body_joint_names, expand_composite_joints
 from poise.model.loading import (
+    JointLocks,
     SiteSpec,
     export_path,
     joint_axis,
+    lock_model_joints,
     mannequin_from_model,
     primary_body_frame,
 )
@@ -309,13 +311,15 @@ def load_mjcf(
     stature: float | None = None,
     sex: str = "unspecified",
     seat_height: float = math.nan,
+    lock_joints: JointLocks = (),
 ) -> Mannequin:
     """Load an MJCF humanoid whose root body has a free joint as a :class:`Mannequin`.
 
     Pinocchio's MJCF parser reads the model (a free joint becomes the free-flyer
     root). ``contact_sites`` maps names to :class:`ContactSite` or to mappings with
     ``frame`` (a frame of the loaded model: body and site names become frames),
-    ``shape``, ``half_length``, ``half_width`` [m].
+    ``shape``, ``half_length``, ``half_width`` [m]. ``lock_joints`` names joints to
+    fix at 0, or maps them to their fixed value [rad, m] (as :func:`load_urdf`).
     """
     source = Path(path)
     if source.is_dir():
@@ -328,4 +332,5 @@ def load_mjcf(
     except (RuntimeError, ValueError, ET.ParseError) as error:
         raise ModelError(f"cannot load MJCF {str(source)!r}: {error}") from error
     model = expand_composite_joints(model, body_joint_names(tree.getroot()))
+    model = lock_model_joints(model, lock_joints)
     return mannequin_from_model(model, contact_sites, stature, sex, seat_height, str(source))

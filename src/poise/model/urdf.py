@@ -23,16 +23,18 @@ import pinocchio as pin
 
 from poise.errors import ModelError
 from poise.model.loading import (
+    JointLocks,
     SiteSpec,
     export_path,
     joint_axis,
+    lock_model_joints,
     mannequin_from_model,
     primary_body_frame,
 )
 from poise.model.mannequin import Mannequin
 from poise.model.shapes import CollisionShape
 
-__all__ = ["export_urdf", "load_urdf", "urdf_string"]
+__all__ = ["check_urdf_joints", "export_urdf", "load_urdf", "urdf_string"]
 
 
 def _format(values: np.ndarray | list[float] | tuple[float, ...]) -> str:
@@ -137,6 +139,42 @@ def export_urdf(mannequin: Mannequin, path: str | os.PathLike[str]) -> Path:
     return target
 
 
+_MOVING_TYPES = ("revolute", "continuous", "prismatic")
+
+
+def check_urdf_joints(root: ET.Element, lock_joints: JointLocks = ()) -> None:
+    """Raise :class:`ModelError` for the joints of a URDF tree that poise cannot load as written.
+
+    A revolute or prismatic joint needs ``<limit lower upper effort velocity>``
+    (URDF requires them; the parser's own message does not name the joint); a
+    ``<mimic>`` joint, which Pinocchio would move as an independent joint, must be
+    in ``lock_joints``.
+    """
+    locked = set(lock_joints)
+    mimic = []
+    for joint in root.iter("joint"):
+        name, kind = joint.get("name", "?"), joint.get("type", "?")
+        if kind not in _MOVING_TYPES:
+            continue
+        limit = joint.find("limit")
+        required = ("lower", "upper", "effort", "velocity") if kind != "continuous" else ()
+        missing = [key for key in required if limit is None or limit.get(key) is None]
+        if missing and name not in locked:
+            raise ModelError(
+                f"URDF joint {name!r} ({kind}) has no {', '.join(missing)} in its <limit>: "
+                "add <limit lower=... upper=... [rad or m] effort=... [N·m or N] "
+                "velocity=...> to the file"
+            )
+        if joint.find("mimic") is not None and name not in locked:
+            mimic.append(name)
+    if mimic:
+        raise ModelError(
+            f"URDF joints {mimic} mimic other joints (<mimic>), a coupling poise does not "
+            f"model; fix them with lock_joints={mimic!r}, or remove their <mimic> to move "
+            "them as independent joints"
+        )
+
+
 def load_urdf(
     path: str | os.PathLike[str],
     contact_sites: Mapping[str, SiteSpec] | None = None,
@@ -144,13 +182,17 @@ def load_urdf(
     sex: str = "unspecified",
     seat_height: float = math.nan,
     root_joint: str = "humanoid_root",
+    lock_joints: JointLocks = (),
 ) -> Mannequin:
     """Load a URDF humanoid under a free-flyer root named ``root_joint`` as a :class:`Mannequin`.
 
     ``contact_sites`` maps site names to :class:`ContactSite` or to mappings with
     ``frame`` (a frame of the loaded model, e.g. a link or fixed-joint name),
     ``shape``, ``half_length`` and ``half_width`` [m]. ``stature`` [m] defaults to
-    the height spanned by the frames in the neutral configuration.
+    the height spanned by the frames in the neutral configuration. ``lock_joints``
+    names joints to fix at 0, or maps them to the value they are fixed at [rad, m]
+    (fingers, mimic or massless joints, continuous joints); their links join the
+    parent body. Fixed URDF joints become frames of their parent joint.
     """
     source = Path(path)
     if source.is_dir():
@@ -158,7 +200,13 @@ def load_urdf(
     if not source.is_file():
         raise ModelError(f"URDF file {str(source)!r} does not exist")
     try:
+        tree = ET.parse(source)
+    except ET.ParseError as error:
+        raise ModelError(f"cannot load URDF {str(source)!r}: not XML ({error})") from error
+    check_urdf_joints(tree.getroot(), lock_joints)
+    try:
         model = pin.buildModelFromUrdf(str(source), pin.JointModelFreeFlyer(), root_joint)
     except (RuntimeError, ValueError) as error:
         raise ModelError(f"cannot load URDF {str(source)!r}: {error}") from error
+    model = lock_model_joints(model, lock_joints)
     return mannequin_from_model(model, contact_sites, stature, sex, seat_height, str(source))
