@@ -235,3 +235,17 @@ def test_mjcf_loads_with_locked_joints(tmp_path: Path) -> None:
         loaded.model, loaded.create_data(), loaded.neutral_configuration()
     )
     np.testing.assert_allclose(com_locked, com, atol=1e-9)
+
+
+def test_humanoid_written_y_up_is_named(tmp_path: Path) -> None:
+    """A humanoid whose file is y up (ISB convention) would lie on its side in poise's z-up
+    world: loading names the axes instead of returning a 0.3 m "stature"."""
+    text = _write_biped(tmp_path / "b.urdf").read_text(encoding="utf-8")
+    text = text.replace('<origin xyz="0.03 0 -0.5"/>', '<origin xyz="0.03 -0.5 0"/>')
+    text = text.replace('<origin xyz="0 0.1 0"/>', '<origin xyz="0 0 0.1"/>')
+    text = text.replace('<origin xyz="0 -0.1 0"/>', '<origin xyz="0 0 -0.1"/>')
+    text = text.replace('<origin xyz="0 0.2 0.4"/>', '<origin xyz="0 0.4 0.2"/>')
+    (tmp_path / "y_up.urdf").write_text(text, encoding="utf-8")
+    message = r"spans 0.9 m along y but 0.3 m along z .* rotate its root link"
+    with pytest.raises(ModelError, match=message):
+        load_urdf(tmp_path / "y_up.urdf")

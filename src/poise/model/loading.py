@@ -38,6 +38,7 @@ JointLocks = Mapping[str, float] | Sequence[str]
 MASSLESS: Final[float] = 1e-12  # [kg], a body lighter than this is no segment
 INERTIA_TOLERANCE: Final[float] = 1e-9  # [-], relative to the largest principal moment
 INERTIA_FLOOR: Final[float] = 1e-12  # [kg·m²], a moment above −this is rounding (1 g, 0.03 mm)
+UPRIGHT_RATIO: Final[float] = 0.5  # [-], least height / width of a z-up humanoid at neutral
 IDENTITY_TOLERANCE: Final[float] = 1e-12  # [m, -], a placement this close to I is the identity
 
 _REVOLUTE_AXES: Final[dict[str, tuple[float, float, float]]] = {
@@ -214,11 +215,30 @@ def _segment_length(model: pin.Model, joint_id: int) -> float:
     return 2.0 * float(np.linalg.norm(model.inertias[joint_id].lever))
 
 
-def _estimate_stature(model: pin.Model) -> float:
+def _frame_extents(model: pin.Model) -> np.ndarray:
+    """Return the extent [m] along x, y, z of the frame origins in the neutral configuration."""
     data = model.createData()
     pin.framesForwardKinematics(model, data, pin.neutral(model))
-    heights = [placement.translation[2] for placement in data.oMf]
-    return float(max(heights) - min(heights))
+    points = np.array([placement.translation for placement in data.oMf])
+    return np.asarray(points.max(axis=0) - points.min(axis=0))
+
+
+def _check_upright(model: pin.Model, extents: np.ndarray) -> None:
+    """Raise :class:`ModelError` if the neutral body is much wider than tall (not z up).
+
+    poise's world is z up and its postures stand the root upright, so a humanoid
+    written y up (an ISB model) would lie on its side: its height along z is then
+    less than :data:`UPRIGHT_RATIO` of its largest horizontal extent.
+    """
+    horizontal = float(max(extents[0], extents[1]))
+    if horizontal > 0.0 and extents[2] < UPRIGHT_RATIO * horizontal:
+        axis = "x" if extents[0] >= extents[1] else "y"
+        raise ModelError(
+            f"model {model.name!r} spans {horizontal:.3g} m along {axis} but {extents[2]:.3g} m "
+            "along z in its neutral configuration: poise's world is z up (x forward) and its "
+            "postures stand the root upright, so the body would lie on its side; rotate its "
+            "root link in the file so that z is up"
+        )
 
 
 def export_path(path: str | os.PathLike[str], kind: str) -> Path:
@@ -332,10 +352,12 @@ def mannequin_from_model(
             "massless), so the mass matrix is singular and no engine can simulate them; "
             f"give those links masses, or fix the joints with {_lock_hint(massless)}"
         )
+    extents = _frame_extents(model)
+    _check_upright(model, extents)
     sites = {name: _site(name, spec) for name, spec in (contact_sites or {}).items()}
     return Mannequin(
         model=model,
-        stature=_estimate_stature(model) if stature is None else float(stature),
+        stature=float(extents[2]) if stature is None else float(stature),
         mass=float(pin.computeTotalMass(model)),
         sex=sex,
         segments=tuple(segments),
