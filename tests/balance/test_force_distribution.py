@@ -41,8 +41,8 @@ def test_a_vertical_load_matches_the_pseudo_inverse_solution(friction: str) -> N
         for p, f in zip(distribution.points, distribution.forces, strict=True)
     }
     found = np.array([by_point[(x, y)] for x, y in CORNERS])
-    np.testing.assert_allclose(found[:, 2], expected, rtol=1e-6)
-    np.testing.assert_allclose(found[:, :2], 0.0, atol=1e-5)
+    np.testing.assert_allclose(found[:, 2], expected, rtol=1e-7)
+    np.testing.assert_allclose(found[:, :2], 0.0, atol=1e-7 * 686.7)
     assert distribution.compute_residual() <= 1e-6 * 686.7
 
 
@@ -137,7 +137,7 @@ def _least_norm_with_clarabel(stance: Stance, wrench: np.ndarray, point: np.ndar
 )
 def test_the_least_norm_forces_are_those_of_an_independent_qp(com_xy, push, mu, wall) -> None:
     """Random CoM, horizontal push and μ on the box (and a wall point): ProxSuite's forces
-    equal Clarabel's least-norm forces to 1e-6 of the weight, point by point.
+    equal Clarabel's least-norm forces to 1e-7 of the weight, point by point.
 
     Every case is feasible (push ≤ 0.2 W ≤ μ/√2 W at ground level, CoM over the box);
     the optimum of this strictly convex QP is unique, so the forces must agree."""
@@ -155,4 +155,4 @@ def test_the_least_norm_forces_are_those_of_an_independent_qp(com_xy, push, mu, 
         int(np.argmin(np.linalg.norm(distribution.points - position, axis=1)))
         for position in points
     ]
-    np.testing.assert_allclose(distribution.forces[order], expected, rtol=0.0, atol=1e-6 * weight)
+    np.testing.assert_allclose(distribution.forces[order], expected, rtol=0.0, atol=1e-7 * weight)

@@ -42,6 +42,10 @@ __all__ = [
 ]
 
 DISTRIBUTION_TOLERANCE: Final[float] = 1e-9  # [-], ProxSuite's absolute accuracy per unit weight
+"""ProxSuite's primal, dual and duality-gap tolerances on the program scaled by the force
+norm. The gap is checked too: the Hessian in the generator weights is only semi-definite,
+and without the gap ProxSuite stops with forces up to ~1e-6 of the load off the least
+norm; with it they are within ~1e-8 of the load."""
 RESIDUAL_TOLERANCE: Final[float] = 1e-6  # [-], wrench residual per unit force accepted as exact
 
 
@@ -137,6 +141,10 @@ def solve_force_distribution(
     )
     qp = proxsuite.proxqp.dense.QP(count, 6, C.shape[0])
     qp.settings.eps_abs = DISTRIBUTION_TOLERANCE
+    qp.settings.eps_rel = 0.0
+    qp.settings.check_duality_gap = True
+    qp.settings.eps_duality_gap_abs = DISTRIBUTION_TOLERANCE
+    qp.settings.eps_duality_gap_rel = 0.0
     qp.settings.verbose = False
     qp.init(H, np.zeros(count), G, target / scale, C, lower, upper)
     qp.solve()
