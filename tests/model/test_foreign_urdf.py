@@ -249,3 +249,31 @@ def test_humanoid_written_y_up_is_named(tmp_path: Path) -> None:
     message = r"spans 0.9 m along y but 0.3 m along z .* rotate its root link"
     with pytest.raises(ModelError, match=message):
         load_urdf(tmp_path / "y_up.urdf")
+
+
+def test_site_placed_in_a_frame(tmp_path: Path) -> None:
+    """A site given a position and rpy in a link frame (a sole under an ankle link) gets its
+    own frame there: standing puts it, not the link, on the ground, at the placement
+    Pinocchio composes from the link's."""
+    offset = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, 0.3), np.array([0.02, 0.0, -0.05]))
+    sites = {
+        side: {"frame": f"{name}_foot_link", "shape": "rectangle", "half_length": 0.1,
+               "half_width": 0.04, "position": offset.translation.tolist(),
+               "rpy": [0.0, 0.0, 0.3]}
+        for side, name in (("l_sole", "left"), ("r_sole", "right"))
+    }  # fmt: skip
+    mannequin = load_urdf(_write_biped(tmp_path / "b.urdf"), contact_sites=sites)
+    assert mannequin.contact_sites["l_sole"].frame == "l_sole_site"
+    q = mannequin.posture("standing")
+    data = mannequin.create_data()
+    pin.framesForwardKinematics(mannequin.model, data, q)
+    link = data.oMf[mannequin.frame_id("left_foot_link")]
+    site = mannequin.site_placement(data, "l_sole")
+    np.testing.assert_allclose(site.homogeneous, (link * offset).homogeneous, atol=1e-12)
+    assert site.translation[2] == pytest.approx(0.0, abs=1e-9)
+    assert link.translation[2] == pytest.approx(0.05, abs=1e-9)
+    bad = {"frame": "left_foot_link", "position": [0.0, 0.0]}
+    with pytest.raises(ModelError, match=r"site 'x': position must be 3 finite numbers \[m\]"):
+        load_urdf(tmp_path / "b.urdf", contact_sites={"x": bad})
+    with pytest.raises(ModelError, match=r"site 'x': unknown keys \['half_lenght'\]"):
+        load_urdf(tmp_path / "b.urdf", contact_sites={"x": {"frame": "arm", "half_lenght": 1}})

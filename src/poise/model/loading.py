@@ -181,7 +181,57 @@ def primary_body_frame(model: pin.Model, joint_id: int) -> str | None:
     return None
 
 
-def _site(name: str, spec: SiteSpec) -> ContactSite:
+_SITE_KEYS: Final[frozenset[str]] = frozenset(
+    ("frame", "shape", "half_length", "half_width", "position", "rpy")
+)
+
+
+def _site_vector(name: str, key: str, value: Any) -> np.ndarray:
+    try:
+        vector = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        vector = np.empty(0)
+    if vector.shape != (3,) or not np.all(np.isfinite(vector)):
+        unit = "[m]" if key == "position" else "[rad] (roll, pitch, yaw)"
+        raise ModelError(
+            f"contact site {name!r}: {key} must be 3 finite numbers {unit}, got {value!r}"
+        )
+    return vector
+
+
+def _site_frame(model: pin.Model, name: str, spec: Mapping[str, Any]) -> str:
+    """Return the frame of site ``name``: ``spec["frame"]``, or a new frame placed on it.
+
+    With ``position`` [m] and/or ``rpy`` [rad] (URDF's roll, pitch, yaw) in
+    ``spec``, an operational frame ``<name>_site`` is added to ``model`` at that
+    placement in ``spec["frame"]`` (e.g. the sole under an ankle link).
+    """
+    parent = str(spec["frame"])
+    if "position" not in spec and "rpy" not in spec:
+        return parent
+    if not model.existFrame(parent):
+        raise ModelError(f"contact site {name!r}: frame {parent!r} is not a frame of the model")
+    position = _site_vector(name, "position", spec.get("position", (0.0, 0.0, 0.0)))
+    rpy = _site_vector(name, "rpy", spec.get("rpy", (0.0, 0.0, 0.0)))
+    frame_name = f"{name}_site"
+    if model.existFrame(frame_name):
+        raise ModelError(
+            f"contact site {name!r}: the model already has a frame {frame_name!r}; "
+            "name the site differently"
+        )
+    parent_id = int(model.getFrameId(parent))
+    parent_frame = model.frames[parent_id]
+    placement = parent_frame.placement * pin.SE3(pin.rpy.rpyToMatrix(*rpy), position)
+    model.addFrame(
+        pin.Frame(
+            frame_name, parent_frame.parentJoint, parent_id, placement, pin.FrameType.OP_FRAME
+        ),
+        False,
+    )
+    return frame_name
+
+
+def _site(model: pin.Model, name: str, spec: SiteSpec) -> ContactSite:
     if isinstance(spec, ContactSite):
         return (
             spec
@@ -191,12 +241,17 @@ def _site(name: str, spec: SiteSpec) -> ContactSite:
     if not isinstance(spec, Mapping) or "frame" not in spec:
         raise ModelError(
             f"contact site {name!r}: give a ContactSite or a mapping with 'frame', 'shape', "
-            f"'half_length', 'half_width'; got {spec!r}"
+            f"'half_length', 'half_width' (and optionally 'position', 'rpy'); got {spec!r}"
+        )
+    unknown = sorted(str(key) for key in spec if key not in _SITE_KEYS)
+    if unknown:
+        raise ModelError(
+            f"contact site {name!r}: unknown keys {unknown}; the keys are {sorted(_SITE_KEYS)}"
         )
     shape = str(spec.get("shape", "point"))
     return ContactSite(
         name,
-        str(spec["frame"]),
+        _site_frame(model, name, spec),
         shape,
         float(spec.get("half_length", 0.0)),
         float(spec.get("half_width", 0.0)),
@@ -354,7 +409,7 @@ def mannequin_from_model(
         )
     extents = _frame_extents(model)
     _check_upright(model, extents)
-    sites = {name: _site(name, spec) for name, spec in (contact_sites or {}).items()}
+    sites = {name: _site(model, name, spec) for name, spec in (contact_sites or {}).items()}
     return Mannequin(
         model=model,
         stature=float(extents[2]) if stature is None else float(stature),

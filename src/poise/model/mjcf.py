@@ -318,7 +318,8 @@ def load_mjcf(
     Pinocchio's MJCF parser reads the model (a free joint becomes the free-flyer
     root). ``contact_sites`` maps names to :class:`ContactSite` or to mappings with
     ``frame`` (a frame of the loaded model: body and site names become frames),
-    ``shape``, ``half_length``, ``half_width`` [m]. ``lock_joints`` names joints to
+    ``shape``, ``half_length``, ``half_width`` [m], optionally ``position`` [m] and
+    ``rpy`` [rad] in that frame (as :func:`load_urdf`). ``lock_joints`` names joints to
     fix at 0, or maps them to their fixed value [rad, m] (as :func:`load_urdf`).
     """
     source = Path(path)

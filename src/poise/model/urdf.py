@@ -188,7 +188,9 @@ def load_urdf(
 
     ``contact_sites`` maps site names to :class:`ContactSite` or to mappings with
     ``frame`` (a frame of the loaded model, e.g. a link or fixed-joint name),
-    ``shape``, ``half_length`` and ``half_width`` [m]. ``stature`` [m] defaults to
+    ``shape``, ``half_length`` and ``half_width`` [m], and optionally ``position``
+    [m] and ``rpy`` [rad] of the site in that frame (a frame ``<site>_site`` is
+    then added: the sole under an ankle link). ``stature`` [m] defaults to
     the height spanned by the frames in the neutral configuration. ``lock_joints``
     names joints to fix at 0, or maps them to the value they are fixed at [rad, m]
     (fingers, mimic or massless joints, continuous joints); their links join the
