@@ -326,3 +326,55 @@ def test_nearly_coplanar_generators_raise_instead_of_guessing() -> None:
         PolyhedralCone.from_rays(np.array([[1.0, 0, 0], [0, 1, 0], [-1, -1, 1e-3]]).T).dimension
         == 3
     )
+
+
+def _cdd_description(generators: np.ndarray) -> tuple[np.ndarray, int]:
+    """cddlib's H-form of pos(generators): rows A (A x ≤ 0, equalities as ± rows) and the
+    number of independent equalities (d minus the cone's dimension), in exact arithmetic."""
+    matrix = cdd.matrix_from_array(
+        np.hstack([np.zeros((generators.shape[1], 1)), generators.T]).tolist(),
+        rep_type=cdd.RepType.GENERATOR,
+    )
+    inequalities = cdd.copy_inequalities(cdd.polyhedron_from_matrix(matrix))
+    rows = -np.array(inequalities.array, dtype=float).reshape(-1, generators.shape[0] + 1)[:, 1:]
+    equalities = sorted(inequalities.lin_set)
+    rows = np.vstack([rows, -rows[equalities]]) if equalities else rows
+    norms = np.linalg.norm(rows, axis=1)
+    return rows[norms > 0] / norms[norms > 0, None], len(equalities)
+
+
+def _cdd_lineality(halfspaces: np.ndarray, dimension: int) -> int:
+    """Dimension of the lineality space of {x : A x ≤ 0} by cddlib's V-form."""
+    if halfspaces.shape[0] == 0:
+        return dimension
+    matrix = cdd.matrix_from_array(
+        np.hstack([np.zeros((halfspaces.shape[0], 1)), -halfspaces]).tolist(),
+        rep_type=cdd.RepType.INEQUALITY,
+    )
+    return len(cdd.copy_generators(cdd.polyhedron_from_matrix(matrix)).lin_set)
+
+
+@given(seed=seeds, d=dimensions, k=counts, rank=st.integers(min_value=1, max_value=6))
+def test_cones_with_lines_or_of_lower_dimension_match_cddlib(
+    seed: int, d: int, k: int, rank: int
+) -> None:
+    """Any generators (lines, lower rank, the whole space): the same set as cddlib's H-form,
+    the same dimension and the same lineality, where the round trip only checks itself."""
+    generators = random_generators(seed, d, k, rank=min(rank, d))
+    cone = PolyhedralCone.from_rays(generators)
+    reference, equalities = _cdd_description(generators)
+    assert cone.dimension == d - equalities
+    assert cone.lineality.shape[1] == _cdd_lineality(reference, d)
+    scale = np.linalg.norm(generators, axis=0)
+    # ours ⊆ cddlib's: our irredundant generators satisfy every cddlib row
+    ours = np.array(cone.irredundant_generators)
+    if reference.size and ours.size:
+        assert np.max(reference @ ours) <= 1e-9
+    # cddlib's ⊆ ours: the given generators (cddlib's set) satisfy every row of ours
+    if cone.halfspaces.size:
+        assert np.max(cone.halfspaces @ (generators / scale)) <= 1e-9
+    # ours ⊆ cddlib's as H-forms: each cddlib row is a non-negative combination of ours
+    # (polar containment); the whole space has no row on either side
+    assert (cone.halfspaces.size == 0) == (reference.size == 0)
+    for row in reference:
+        assert is_in_positive_hull(cone.halfspaces.T, row)
