@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import cdd
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import linprog
+from scipy.spatial import ConvexHull
 
 from poise.errors import ShapeError
 from poise.geometry.polygon import area, signed_distance
@@ -104,3 +106,38 @@ def test_bad_shapes_raise_named_errors() -> None:
         project_polytope(np.eye(2), A_ub=np.ones((2, 3)), b_ub=np.ones(2))
     with pytest.raises(ShapeError, match="b_eq must have shape"):
         project_polytope(np.eye(2), A_eq=np.ones((1, 2)), b_eq=np.ones(3))
+
+
+def _cdd_vertices(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Vertices (k, n) of the bounded {x : A x ≤ b}, by cddlib in exact arithmetic."""
+    matrix = cdd.matrix_from_array(
+        np.hstack([b[:, None], -A]).tolist(), rep_type=cdd.RepType.INEQUALITY
+    )
+    table = np.array(cdd.copy_generators(cdd.polyhedron_from_matrix(matrix)).array, dtype=float)
+    assert np.all(table[:, 0] == 1.0)  # vertices only: the polytope is bounded
+    return table[:, 1:]
+
+
+@settings(max_examples=20, deadline=None)
+@given(
+    seed=seeds, n=st.integers(min_value=2, max_value=5), m=st.integers(min_value=3, max_value=16)
+)
+def test_projection_is_the_hull_of_the_projected_cdd_vertices(seed: int, n: int, m: int) -> None:
+    """An exact projection is the convex hull of E v + f over cddlib's vertices v: the same
+    vertices to 1e-9 and the same area, with an offset f and any dimension 2-5."""
+    A, b = _random_polytope(seed, n=n, m=m)
+    rng = np.random.default_rng(seed + 11)
+    E = rng.normal(size=(2, n))
+    f = rng.uniform(-3.0, 3.0, size=2)
+    result = project_polytope(E, f, A_ub=A, b_ub=b, area_tolerance=0.0)
+    assert result.status == "bounded" and result.exact
+    projected = _cdd_vertices(A, b) @ E.T + f
+    hull = ConvexHull(projected)
+    expected = projected[hull.vertices]
+    polygon = result.inner_polygon
+    size = 1.0 + float(np.max(np.abs(projected)))
+    for vertex in expected:  # every hull vertex is found ...
+        assert np.min(np.linalg.norm(polygon - vertex, axis=1)) <= 1e-9 * size
+    for vertex in polygon:  # ... and nothing else (each found vertex is a hull vertex)
+        assert np.min(np.linalg.norm(expected - vertex, axis=1)) <= 1e-9 * size
+    assert area(polygon) == pytest.approx(hull.volume, rel=1e-9)
