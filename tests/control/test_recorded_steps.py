@@ -6,7 +6,9 @@ CoM held, posture) integrated at 1 kHz: every 25th step's state and the
 accelerations ν̇, torques τ and contact wrenches w the controller returned there,
 recorded before the controller's step was made faster. Each case is replayed from
 the start (the solver is warm-started from step to step, so the history matters)
-and must give the same numbers.
+and must give the same numbers. The strict cases were recorded level by level, so
+they replay the cascade with ``strict_shortcut=False``; the shortcut has its own
+test (``test_strict_shortcut.py``).
 """
 
 from __future__ import annotations
@@ -80,7 +82,9 @@ def _controller(mannequin, model: str, settings: ControllerSettings) -> WholeBod
 @pytest.mark.parametrize("index", range(len(CASES)), ids=[", ".join(c) for c in CASES])
 def test_replayed_reach_gives_the_recorded_steps(mannequin, index):
     model_name, priority, formulation, solver = CASES[index]
-    settings = ControllerSettings(formulation=formulation, priority=priority, solver=solver)
+    settings = ControllerSettings(
+        formulation=formulation, priority=priority, solver=solver, strict_shortcut=False
+    )
     controller = _controller(mannequin, model_name, settings)
     with np.load(RECORD) as record:
         expected = {key: record[f"{index}:{key}"] for key in ("q", "v", "time")}

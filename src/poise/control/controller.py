@@ -37,7 +37,7 @@ from poise.control.contact_terms import (
 from poise.control.joint_limits import compute_joint_acceleration_bounds, limited_joints
 from poise.control.layout import Formulation, VariableLayout
 from poise.control.objective import TaskRows, compute_task_rows
-from poise.control.priorities import solve_prioritized
+from poise.control.priorities import ShortcutMemo, solve_prioritized
 from poise.control.ramp import ForceRamp
 from poise.control.result import ControlStepResult, LevelResidual, QPSize, StepTiming
 from poise.control.robot_state import FREE_FLYER_VELOCITY_SIZE, RobotState, check_free_flyer_model
@@ -121,6 +121,7 @@ class WholeBodyController:
         self._last_normal_forces: dict[str, float] = {}
         self._layouts: dict[tuple[object, ...], VariableLayout] = {}
         self._contact_projector = ContactRangeProjector()
+        self._shortcut = ShortcutMemo()
 
     @classmethod
     def from_mannequin(
@@ -359,6 +360,7 @@ class WholeBodyController:
             settings.solver,
             settings.relaxation_weight,
             settings.nullspace_correction,
+            self._shortcut if settings.strict_shortcut else None,
         )
         solved = clock.perf_counter()
 

@@ -11,6 +11,19 @@ r"""Task priorities: weighted, strict (a cascade of QPs) and the chapter's null-
     If a level cannot keep the levels above exactly (numerically), those rows are
     retried as heavily weighted costs — slack on the task level — and the result
     says so (``"priority:<k>"`` among the blocking constraints).
+
+    The shortcut (``shortcut=True``, :attr:`ControllerSettings.strict_shortcut`, the
+    default): when every task above the last level can be held at its target at
+    once, each of those levels reaches the least residual there is, zero, and the
+    lexicographic optimum is the single QP of the last level with all of them as
+    equalities :math:`A_j x = b_j`. That QP is solved first; only when it is
+    infeasible does the cascade run (and the shortcut waits
+    :data:`SHORTCUT_COOLDOWN` steps before it is tried again). One QP instead of
+    one per level. It differs from the cascade in one respect: the cascade holds a
+    level above at :math:`A_j x^*_j` when its own optimum missed the target by more
+    than :data:`ACHIEVED_TOLERANCE` — the regularisation's pull, a few 1e-4 m/s² for
+    a hand — where the shortcut holds it at its target, which is the lexicographic
+    optimum without that bias.
 ``"nullspace"``
     The chapter's single QP (3.52)–(3.53), with each lower task projected in the
     null space of the higher ones. Taken as written, the lower target ignores what
@@ -28,7 +41,7 @@ r"""Task priorities: weighted, strict (a cascade of QPs) and the chapter's null-
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Final, Literal
 
@@ -42,8 +55,10 @@ from poise.errors import SolverError
 
 __all__ = [
     "PRIORITIES",
+    "SHORTCUT_COOLDOWN",
     "Priority",
     "PrioritySolution",
+    "ShortcutMemo",
     "build_nullspace_rows",
     "solve_prioritized",
 ]
@@ -59,6 +74,18 @@ a body sagging to save contact force, seen as a slow drift of the CoP)."""
 
 PINV_TOLERANCE: Final[float] = 1e-8
 """Relative singular-value cut-off of the pseudo-inverses of the null-space form."""
+
+SHORTCUT_COOLDOWN: Final[int] = 20
+"""Steps the strict shortcut waits, after its QP was infeasible, before it is tried again."""
+
+
+class ShortcutMemo:
+    """What the strict shortcut remembers across steps: how long it must still wait."""
+
+    def __init__(self) -> None:
+        self.wait = 0
+        self.tries = 0
+        self.failures = 0
 
 
 @dataclass(frozen=True)
@@ -195,8 +222,13 @@ def solve_prioritized(
     solver: str,
     relaxation_weight: float,
     nullspace_correction: bool = True,
+    shortcut: ShortcutMemo | None = None,
 ) -> PrioritySolution:
-    """Solve the step's QP (or cascade) under ``priority``; raise only if relaxation fails."""
+    """Solve the step's QP (or cascade) under ``priority``; raise only if relaxation fails.
+
+    ``shortcut``, kept by the caller across steps, enables the strict shortcut of the
+    module docstring (``None``: the cascade always runs).
+    """
     if priority not in PRIORITIES:
         raise SolverError(f"priority must be one of {PRIORITIES}, got {priority!r}")
 
@@ -225,6 +257,10 @@ def solve_prioritized(
             1,
         )
     levels = _levels(rows)
+    if shortcut is not None:
+        direct = _solve_shortcut(levels, constraints, regularisation, workspace, shortcut)
+        if direct is not None:
+            return direct
     fixed_A: list[np.ndarray] = []
     fixed_b: list[np.ndarray] = []
     fixed_rows: list[TaskRows] = []
@@ -299,6 +335,49 @@ def solve_prioritized(
         iterations,
         constraints.layout.size,
         equalities,
+        constraints.C.shape[0],
+        len(levels),
+    )
+
+
+def _solve_shortcut(
+    levels: list[list[TaskRows]],
+    constraints: ConstraintSet,
+    regularisation: Regularisation,
+    workspace: Callable[[str], QPWorkspace],
+    memo: ShortcutMemo,
+) -> PrioritySolution | None:
+    """The last level's QP with every level above at its target, or ``None`` if infeasible."""
+    if memo.wait > 0:
+        memo.wait -= 1
+        return None
+    held = [task for level in levels[:-1] for task in level]
+    A = np.vstack([constraints.A, *(task.A for task in held)])
+    b = np.concatenate([constraints.b, *(task.b for task in held)])
+    H, g = build_objective(levels[-1], constraints, regularisation)
+    memo.tries += 1
+    solution = workspace("shortcut").solve(
+        H,
+        g,
+        A,
+        b,
+        constraints.C,
+        constraints.l,
+        constraints.u,
+        constraints.column_scale,
+        constraints.bounds,
+    )
+    if solution.status != "solved":
+        memo.failures += 1
+        memo.wait = SHORTCUT_COOLDOWN
+        return None
+    return PrioritySolution(
+        solution.x,
+        "solved",
+        (),
+        solution.iterations,
+        constraints.layout.size,
+        A.shape[0],
         constraints.C.shape[0],
         len(levels),
     )

@@ -30,7 +30,10 @@ class ControllerSettings:
     :mod:`poise.control.priorities`); ``solver`` ``"proxqp"`` (default) or
     ``"daqp"``; ``contact_damping`` [1/s] damps the contact points' velocity in
     (3.24) (0 for the bare equation); ``joint_limit_horizon`` [s] (``None`` disables the joint-limit
-    bounds); ``relaxation_weight`` [cost per unit² of slack].
+    bounds); ``relaxation_weight`` [cost per unit² of slack]; ``strict_shortcut``
+    solves a strict cascade as the single QP of its last level whenever every level
+    above can be held at its target (:mod:`poise.control.priorities`; ``False``
+    runs the cascade level by level at every step).
     """
 
     formulation: Formulation = "eliminated"
@@ -41,6 +44,7 @@ class ControllerSettings:
     relaxation_weight: float = DEFAULT_RELAXATION_WEIGHT
     nullspace_correction: bool = True
     contact_damping: float = DEFAULT_CONTACT_DAMPING
+    strict_shortcut: bool = True
 
     def __post_init__(self) -> None:
         choices = (
