@@ -120,12 +120,16 @@ def _cdd_vertices(A: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 @settings(max_examples=20, deadline=None)
 @given(
-    seed=seeds, n=st.integers(min_value=2, max_value=5), m=st.integers(min_value=3, max_value=16)
+    seed=seeds,
+    n=st.integers(min_value=2, max_value=5),
+    extra=st.integers(min_value=0, max_value=12),
 )
-def test_projection_is_the_hull_of_the_projected_cdd_vertices(seed: int, n: int, m: int) -> None:
+def test_projection_is_the_hull_of_the_projected_cdd_vertices(
+    seed: int, n: int, extra: int
+) -> None:
     """An exact projection is the convex hull of E v + f over cddlib's vertices v: the same
     vertices to 1e-9 and the same area, with an offset f and any dimension 2-5."""
-    A, b = _random_polytope(seed, n=n, m=m)
+    A, b = _random_polytope(seed, n=n, m=n + extra)  # n + 1 rows at least: a simplex
     rng = np.random.default_rng(seed + 11)
     E = rng.normal(size=(2, n))
     f = rng.uniform(-3.0, 3.0, size=2)
