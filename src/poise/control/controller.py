@@ -90,6 +90,7 @@ class WholeBodyController:
         check_free_flyer_model(model)
         self.model = model
         self.data = model.createData()
+        self._scratch = model.createData()  # the centroidal momentum's (RobotState)
         self.settings = settings or ControllerSettings()
         actuated = model.nv - FREE_FLYER_VELOCITY_SIZE
         effort = np.array(model.effortLimit[FREE_FLYER_VELOCITY_SIZE:], dtype=float)
@@ -303,7 +304,9 @@ class WholeBodyController:
             raise ShapeError(f"time must be a finite number of seconds, got {time}")
         settings = self.settings
         start = clock.perf_counter()
-        state = RobotState(self.model, self.data, configuration, velocity, self._frame_ids)
+        state = RobotState(
+            self.model, self.data, configuration, velocity, self._frame_ids, self._scratch
+        )
         current = self._current_contacts(time)
         terms = [
             compute_contact_terms(entry.contact, state, entry.local_cone) for entry, _ in current

@@ -65,7 +65,9 @@ class RobotState:
     accelerations at :math:`\dot\nu = 0` are the drifts, then the frame placements
     and the CoM acceleration);
     the getters only read. Frame quantities are cached per frame for the step;
-    ``frame_ids`` is a name → index cache that a caller may keep across steps.
+    ``frame_ids`` is a name → index cache that a caller may keep across steps, and
+    ``scratch`` a second ``pin.Data`` of the model for the centroidal momentum
+    (created on demand when not given).
     Returned arrays are the caller's to keep (copies).
     """
 
@@ -76,6 +78,7 @@ class RobotState:
         configuration: np.ndarray,
         velocity: np.ndarray,
         frame_ids: dict[str, int] | None = None,
+        scratch: pin.Data | None = None,
     ) -> None:
         q = np.asarray(configuration, dtype=float)
         v = np.asarray(velocity, dtype=float)
@@ -113,6 +116,7 @@ class RobotState:
         self._jacobians: dict[int, np.ndarray] = {}
         self._drifts: dict[int, np.ndarray] = {}
         self._centroidal: tuple[np.ndarray, np.ndarray] | None = None
+        self._scratch = scratch
 
     def frame_id(self, frame: str) -> int:
         """Return the index of ``frame`` in the model, or raise :class:`ModelError`."""
@@ -163,7 +167,10 @@ class RobotState:
         at the CoM in world axes; :math:`\dot h_g = A_g \dot\nu + \dot A_g \nu`.
         """
         if self._centroidal is None:
-            scratch = self.model.createData()
+            # A Data of its own, so that the step's kinematics in ``data`` stay as they
+            # are; the caller's ``scratch`` when given (creating one costs about 1 ms on
+            # the mannequin, far more than the algorithm).
+            scratch = self._scratch if self._scratch is not None else self.model.createData()
             pin.computeCentroidalMapTimeVariation(
                 self.model, scratch, self.configuration, self.velocity
             )
