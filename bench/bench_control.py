@@ -6,7 +6,8 @@ feet, with a posture task; the motion is integrated in the ideal mode at 1 kHz
 for STEPS steps. Reported per formulation (full / torque-eliminated), solver
 (ProxQP / DAQP), contact model (two closed-form rectangles, or 8 contact points
 as two 4-vertex surfaces) and priority scheme (weighted single QP / strict
-3-level cascade): the median and p95 controller step time [ms], and for the
+3 levels, with the default shortcut of :mod:`poise.control.priorities` and once
+level by level): the median and p95 controller step time [ms], and for the
 default settings the real-time factor of the ideal simulation. Goals (issue 6):
 median ≤ 0.5 ms, strict 3-level ≤ 1.5 ms, real-time factor at 1 kHz ≥ 5.
 
@@ -266,11 +267,17 @@ def run() -> list[dict[str, object]]:
         ("rectangles", "strict", "full", "proxqp"),
         ("8 points", "strict", "eliminated", "proxqp"),
         ("8 points", "strict", "eliminated", "daqp"),
+        ("8 points", "strict level by level", "eliminated", "proxqp"),
     ]
     for model, priority, formulation, solver in cases:
-        settings = ControllerSettings(formulation=formulation, priority=priority, solver=solver)
+        settings = ControllerSettings(
+            formulation=formulation,
+            priority="strict" if priority.startswith("strict") else priority,
+            solver=solver,
+            strict_shortcut=priority == "strict",
+        )
         median, p95, hand_error = _time_case(mannequin, model, settings)
-        goal = STRICT_GOAL if priority == "strict" else MEDIAN_GOAL
+        goal = STRICT_GOAL if priority.startswith("strict") else MEDIAN_GOAL
         case = f"reach, {model}, {priority}, {formulation}, {solver}"
         rows.append(
             {
