@@ -22,6 +22,10 @@ Contact model choices (MuJoCo's soft-constraint solver tuned stiff):
   the time step, the stiffest MuJoCo recommends;
   ``solimp = (0.99, 0.999, 0.001, 0.5, 2)``: impedance near 1 from the first
   0.1 mm of penetration;
+* ``margin`` = :data:`CONTACT_MARGIN` on the planes: MuJoCo makes no contact at a
+  distance ≥ its margin, so a body placed exactly on the ground (a posture's soles
+  at +4·10⁻¹⁷ m) fell freely for one step and landed at twice its weight; the
+  margin lifts the resting body by at most 10 nm;
 * Newton solver, tolerance :data:`SOLVER_TOLERANCE`, ``Euler`` (semi-implicit) integrator;
 * the exported joint limits get the same ``solreflimit``/``solimplimit``.
 
@@ -65,6 +69,7 @@ from poise.simulate.state_checks import check_unit_quaternions
 
 __all__ = [
     "COLLISION_MODES",
+    "CONTACT_MARGIN",
     "CONTACT_SPHERE_RADIUS",
     "IMPEDANCE_RATIO",
     "MujocoEngine",
@@ -79,6 +84,7 @@ IMPEDANCE_RATIO: Final[float] = 10.0  # [-], frictional to normal impedance rati
 SOLVER_TOLERANCE: Final[float] = 1e-10  # [-], MuJoCo's Newton solver tolerance
 SOLVER_ITERATIONS: Final[int] = 200  # MuJoCo's Newton solver iterations
 SOLIMP: Final[tuple[float, ...]] = (0.99, 0.999, 0.001, 0.5, 2.0)  # MuJoCo solimp
+CONTACT_MARGIN: Final[float] = 1e-8  # [m], a point this close to a plane touches it
 
 
 def _format(values: Iterable[float]) -> str:
@@ -243,6 +249,7 @@ def build_mujoco_xml(
             "priority": "1",
             "solref": solref,
             "solimp": solimp,
+            "margin": f"{CONTACT_MARGIN:g}",
             "quat": _format(_quaternion_wxyz(rotation)),
         }
         if plane.is_bounded:
