@@ -277,3 +277,13 @@ def test_site_placed_in_a_frame(tmp_path: Path) -> None:
         load_urdf(tmp_path / "b.urdf", contact_sites={"x": bad})
     with pytest.raises(ModelError, match=r"site 'x': unknown keys \['half_lenght'\]"):
         load_urdf(tmp_path / "b.urdf", contact_sites={"x": {"frame": "arm", "half_lenght": 1}})
+
+
+def test_default_angle_hint_is_the_limit_nearest_zero(tmp_path: Path) -> None:
+    """A knee ranging over [−160°, −2°] (MuJoCo's humanoid) is offered −2°, not −160°."""
+    text = _write_biped(tmp_path / "b.urdf").read_text(encoding="utf-8")
+    text = text.replace('lower="-1.0" upper="1"', 'lower="-2.79253" upper="-0.0349066"')
+    (tmp_path / "b.urdf").write_text(text, encoding="utf-8")
+    mannequin = load_urdf(tmp_path / "b.urdf", contact_sites=SOLES)
+    with pytest.raises(ModelError, match=r"e.g. posture\(\{'shoulder': -0.0349066\}\)"):
+        mannequin.posture("standing")

@@ -180,7 +180,9 @@ def _check_default_angles(mannequin: Mannequin, given: set[str]) -> None:
         ranges = ", ".join(
             f"{joint.name!r} [{joint.lower:.6g}, {joint.upper:.6g}] rad" for joint in outside
         )
-        example = ", ".join(f"{joint.name!r}: {joint.lower:.6g}" for joint in outside)
+        example = ", ".join(
+            f"{joint.name!r}: {min(max(0.0, joint.lower), joint.upper):.6g}" for joint in outside
+        )
         raise ModelError(
             f"joints left at their default angle 0 must have 0 in their range of motion; "
             f"these do not: {ranges}; give them angles in range, e.g. posture({{{example}}})"
