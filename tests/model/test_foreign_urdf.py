@@ -3,6 +3,7 @@ lies outside their range, inertias MuJoCo refuses) loads, or is named with its f
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import mujoco
@@ -287,3 +288,22 @@ def test_default_angle_hint_is_the_limit_nearest_zero(tmp_path: Path) -> None:
     mannequin = load_urdf(tmp_path / "b.urdf", contact_sites=SOLES)
     with pytest.raises(ModelError, match=r"e.g. posture\(\{'shoulder': -0.0349066\}\)"):
         mannequin.posture("standing")
+
+
+def test_max_torques_fill_what_the_file_lacks(tmp_path: Path) -> None:
+    """An MJCF joint without actuatorfrcrange has τ_max = inf; max_torques sets it, in URDF
+    and MJCF alike, and the controller's bounds (torque_limits) follow."""
+    mannequin = load_urdf(_write_biped(tmp_path / "b.urdf"), contact_sites=SOLES)
+    text = export_mjcf(mannequin, tmp_path / "b.xml").read_text(encoding="utf-8")
+    text = re.sub(r' actuatorfrcrange="[^"]*"', "", text)
+    (tmp_path / "bare.xml").write_text(text, encoding="utf-8")
+    assert np.all(np.isinf(load_mjcf(tmp_path / "bare.xml").torque_limits))
+    loaded = load_mjcf(tmp_path / "bare.xml", max_torques={"shoulder": 12.0})
+    assert loaded.joint("shoulder").max_torque == 12.0
+    assert np.isinf(loaded.joint("left_hip_pitch").max_torque)
+    urdf = load_urdf(tmp_path / "b.urdf", max_torques={"left_hip_pitch": 80.0})
+    np.testing.assert_array_equal(urdf.torque_limits, [80.0, 50.0, 10.0])
+    with pytest.raises(ModelError, match=r"max_torques: unknown joint 'elbow'"):
+        load_urdf(tmp_path / "b.urdf", max_torques={"elbow": 1.0})
+    with pytest.raises(ModelError, match=r"max_torques: joint 'shoulder' needs a torque >= 0"):
+        load_mjcf(tmp_path / "bare.xml", max_torques={"shoulder": -1.0})

@@ -30,6 +30,7 @@ __all__ = [
     "mannequin_from_model",
     "massless_joints",
     "primary_body_frame",
+    "set_max_torques",
 ]
 
 SiteSpec = ContactSite | Mapping[str, Any]
@@ -159,6 +160,29 @@ def lock_model_joints(model: pin.Model, lock: JointLocks) -> pin.Model:
     reduced = pin.buildReducedModel(model, sorted(joint_ids), reference)
     reduced.name = model.name
     return reduced
+
+
+def set_max_torques(model: pin.Model, max_torques: Mapping[str, float] | None) -> None:
+    """Set the maximal torque τ_max [N·m, or N for a prismatic joint] of the named joints.
+
+    For files that give none or a wrong one: an MJCF joint without
+    ``actuatorfrcrange`` has τ_max = inf (its motors' gear × ctrlrange are not read).
+    Raises :class:`ModelError` for an unknown joint or a value that is not ≥ 0.
+    """
+    for name, value in (max_torques or {}).items():
+        if not model.existJointName(str(name)) or model.getJointId(str(name)) <= 1:
+            movable = [str(model.names[j]) for j in range(2, model.njoints)]
+            raise ModelError(f"max_torques: unknown joint {name!r}; joints are {movable}")
+        try:
+            torque = float(value)
+        except (TypeError, ValueError):
+            torque = math.nan
+        if not torque >= 0.0:
+            raise ModelError(
+                f"max_torques: joint {name!r} needs a torque >= 0 [N·m], got {value!r}"
+            )
+        joint_model = model.joints[model.getJointId(str(name))]
+        model.effortLimit[joint_model.idx_v : joint_model.idx_v + joint_model.nv] = torque
 
 
 def is_identity(placement: pin.SE3) -> bool:

@@ -45,6 +45,7 @@ from poise.model.loading import (
     lock_model_joints,
     mannequin_from_model,
     primary_body_frame,
+    set_max_torques,
 )
 from poise.model.mannequin import Mannequin
 
@@ -312,6 +313,7 @@ def load_mjcf(
     sex: str = "unspecified",
     seat_height: float = math.nan,
     lock_joints: JointLocks = (),
+    max_torques: Mapping[str, float] | None = None,
 ) -> Mannequin:
     """Load an MJCF humanoid whose root body has a free joint as a :class:`Mannequin`.
 
@@ -321,6 +323,8 @@ def load_mjcf(
     ``shape``, ``half_length``, ``half_width`` [m], optionally ``position`` [m] and
     ``rpy`` [rad] in that frame (as :func:`load_urdf`). ``lock_joints`` names joints to
     fix at 0, or maps them to their fixed value [rad, m] (as :func:`load_urdf`).
+    τ_max is a joint's ``actuatorfrcrange``, else inf (motors are not read):
+    ``max_torques`` maps joint names to τ_max [N·m].
     """
     source = Path(path)
     if source.is_dir():
@@ -334,4 +338,5 @@ def load_mjcf(
         raise ModelError(f"cannot load MJCF {str(source)!r}: {error}") from error
     model = expand_composite_joints(model, body_joint_names(tree.getroot()))
     model = lock_model_joints(model, lock_joints)
+    set_max_torques(model, max_torques)
     return mannequin_from_model(model, contact_sites, stature, sex, seat_height, str(source))

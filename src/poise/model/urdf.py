@@ -30,6 +30,7 @@ from poise.model.loading import (
     lock_model_joints,
     mannequin_from_model,
     primary_body_frame,
+    set_max_torques,
 )
 from poise.model.mannequin import Mannequin
 from poise.model.shapes import CollisionShape
@@ -183,6 +184,7 @@ def load_urdf(
     seat_height: float = math.nan,
     root_joint: str = "humanoid_root",
     lock_joints: JointLocks = (),
+    max_torques: Mapping[str, float] | None = None,
 ) -> Mannequin:
     """Load a URDF humanoid under a free-flyer root named ``root_joint`` as a :class:`Mannequin`.
 
@@ -195,6 +197,7 @@ def load_urdf(
     names joints to fix at 0, or maps them to the value they are fixed at [rad, m]
     (fingers, mimic or massless joints, continuous joints); their links join the
     parent body. Fixed URDF joints become frames of their parent joint.
+    ``max_torques`` maps joint names to τ_max [N·m] replacing the file's efforts.
     """
     source = Path(path)
     if source.is_dir():
@@ -211,4 +214,5 @@ def load_urdf(
     except (RuntimeError, ValueError) as error:
         raise ModelError(f"cannot load URDF {str(source)!r}: {error}") from error
     model = lock_model_joints(model, lock_joints)
+    set_max_torques(model, max_torques)
     return mannequin_from_model(model, contact_sites, stature, sex, seat_height, str(source))
