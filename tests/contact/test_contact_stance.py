@@ -10,7 +10,7 @@ from contact_reference import (
     is_generated_by_lp,
     random_rotation,
 )
-from hypothesis import given, settings
+from hypothesis import given, reject, settings
 from hypothesis import strategies as st
 from scipy.optimize import linprog
 from scipy.spatial import ConvexHull
@@ -74,12 +74,40 @@ def test_v_to_h_to_v_round_trip_gives_the_same_cone(seed):
 @settings(max_examples=15)
 @given(seed=seeds)
 def test_facets_agree_with_cddlib(seed):
-    """The stance's facets and cddlib's facets of the same generators define the same cone."""
+    """Every row of the stance's H-form is a facet of pos(G), and so is every one of cddlib's.
+
+    A row is a facet when every generator satisfies it and the generators it is tight on
+    span a hyperplane of the cone's span (rank dim − 1; dim for an equality). cddlib's
+    floating-point double description is no exact reference on these stances: it may
+    miss facets (72 of 243 on one drawn stance, each one tight on 5 independent
+    generators), move an ill-conditioned one by ~3e-7, or give up ("numerical
+    inconsistency", the example is then rejected). So each of its rows that is a facet
+    must be one of ours (to 1e-6) when the cone is full-dimensional, and ours are checked
+    as facets directly; that they are all the facets is the LP membership test's.
+    """
     stance = _random_stance(seed)
     cone = stance.contact_wrench_cone()
-    reference = compute_halfspaces_with_cdd(stance.compute_generators().wrench_generators)
+    generators = stance.compute_generators().wrench_generators
+    units = generators / np.linalg.norm(generators, axis=0)
+    span = np.linalg.matrix_rank(units, tol=1e-9)
+
+    def is_facet(row: np.ndarray, slack: float) -> bool:
+        values = row @ units
+        tight = values >= -slack
+        rank = np.linalg.matrix_rank(units[:, tight], tol=1e-9) if tight.any() else 0
+        return bool(values.max() <= slack and rank >= span - 1)
+
+    assert all(is_facet(row, 1e-12) for row in cone.halfspaces)
+    try:
+        reference = compute_halfspaces_with_cdd(generators)
+    except RuntimeError:
+        reject()
     assert contains_all(reference, cone.rays)
-    assert contains_all(cone.halfspaces, compute_cdd_rays(reference))
+    if span < 6:
+        return  # facet normals are defined modulo the equalities: no row-to-row match
+    for row in reference:
+        if is_facet(row, 1e-9):
+            assert np.min(np.linalg.norm(cone.halfspaces - row, axis=1)) <= 1e-6
 
 
 def compute_cdd_rays(halfspaces: np.ndarray) -> np.ndarray:
