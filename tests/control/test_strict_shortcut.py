@@ -95,3 +95,28 @@ def test_shortcut_leaves_the_other_priorities_alone(humanoid, priority):
     controller = build_reach_controller(humanoid, priority=priority)
     controller.step(humanoid.configuration, np.zeros(humanoid.model.nv))
     assert controller._shortcut.tries == 0
+
+
+def test_the_cascade_after_a_shortcut_run_starts_afresh(humanoid):
+    """Levels whose workspaces sat unused while the shortcut ran are solved cold: the
+    fallback step is that of a cascade started at that state, not one warm-started
+    from results many steps old (which stalled ProxQP into a relaxed step on MuJoCo)."""
+    far = _far_reach_tasks(humanoid, (0, 1))
+    hand_task = far[0]
+    far_target = hand_task.reference.evaluate(0.0).position
+    near_target = far_target - np.array([0.58, 0.0, 0.38])  # 2 cm from the hand
+    controller = WholeBodyController(humanoid.model, far, humanoid.contacts)
+    q, v = humanoid.configuration, np.zeros(humanoid.model.nv)
+    controller.step(q, v)  # the shortcut fails, the cascade runs: its workspaces exist
+    first = controller._workspaces["level:0"]
+    for step in range(1, SHORTCUT_COOLDOWN + 3):
+        hand_task.set_reference(near_target if step > SHORTCUT_COOLDOWN else far_target)
+        controller.step(q, v, step * TIME_STEP)
+    assert controller._shortcut.stale_cascade  # the shortcut solved the near steps
+    hand_task.set_reference(far_target)
+    fallback = controller.step(q, v, 1.0)
+    assert controller._workspaces["level:0"] is not first
+    tasks = _far_reach_tasks(humanoid, (0, 1))
+    cold = WholeBodyController(humanoid.model, tasks, humanoid.contacts)
+    reference = cold.step(q, v, 1.0)
+    assert np.max(np.abs(_outputs(fallback) - _outputs(reference))) < SOLVER_AGREEMENT

@@ -86,6 +86,8 @@ class ShortcutMemo:
         self.wait = 0
         self.tries = 0
         self.failures = 0
+        self.stale_cascade = False
+        """Whether the cascade's workspaces hold results older than the last step."""
 
 
 @dataclass(frozen=True)
@@ -260,7 +262,14 @@ def solve_prioritized(
     if shortcut is not None:
         direct = _solve_shortcut(levels, constraints, regularisation, workspace, shortcut)
         if direct is not None:
+            shortcut.stale_cascade = True
             return direct
+        if shortcut.stale_cascade:
+            # The levels' workspaces were last used before the shortcut took over: a
+            # warm start from that far back can stall ProxQP, so they start afresh.
+            for key in [key for key in workspaces if key.startswith(("level:", "soft:"))]:
+                del workspaces[key]
+            shortcut.stale_cascade = False
     fixed_A: list[np.ndarray] = []
     fixed_b: list[np.ndarray] = []
     fixed_rows: list[TaskRows] = []
