@@ -163,7 +163,8 @@ def test_joints_poise_does_not_model_are_named_with_the_fix(tmp_path: Path) -> N
         ("continuous", '<limit effort="10" velocity="5"/>', ""): (
             r"joint 'shoulder' is continuous .* lock_joints=\['shoulder'\]"
         ),
-        ("floating", "", ""): r"joint 'shoulder' .* has 6 DoF; .* lock_joints=\['shoulder'\]",
+        ("floating", "", ""): r"'shoulder' is a second free flyer .* lock_joints=\['shoulder'\]",
+        ("planar", "", ""): r"joint 'shoulder' .* has 3 DoF; .* lock_joints=\['shoulder'\]",
         ("revolute", '<limit effort="10" velocity="5"/>', ""): (
             r"URDF joint 'shoulder' \(revolute\) has no lower, upper in its <limit>"
         ),
@@ -307,3 +308,36 @@ def test_max_torques_fill_what_the_file_lacks(tmp_path: Path) -> None:
         load_urdf(tmp_path / "b.urdf", max_torques={"elbow": 1.0})
     with pytest.raises(ModelError, match=r"max_torques: joint 'shoulder' needs a torque >= 0"):
         load_mjcf(tmp_path / "bare.xml", max_torques={"shoulder": -1.0})
+
+
+def test_file_with_its_own_floating_root_keeps_it(tmp_path: Path) -> None:
+    """A URDF written with a massless 'world' link and a floating joint to the pelvis (G1's
+    file for MuJoCo) loads with that joint as the free-flyer root: same mass, nv and frame
+    placements as the file without it."""
+    plain = load_urdf(_write_biped(tmp_path / "b.urdf"), contact_sites=SOLES)
+    text = (
+        (tmp_path / "b.urdf")
+        .read_text(encoding="utf-8")
+        .replace(
+            '<robot name="biped">',
+            '<robot name="biped"><link name="world"/><joint name="float" type="floating">'
+            '<parent link="world"/><child link="torso"/></joint>',
+        )
+    )
+    (tmp_path / "floating.urdf").write_text(text, encoding="utf-8")
+    floating = load_urdf(tmp_path / "floating.urdf", contact_sites=SOLES)
+    assert floating.root_joint == "float"
+    assert (floating.nq, floating.nv, floating.joint_names) == (
+        plain.nq, plain.nv, plain.joint_names
+    )  # fmt: skip
+    assert floating.mass == pytest.approx(plain.mass)
+    q = plain.posture({"shoulder": 0.4, "left_hip_pitch": -0.2})
+    data, data_plain = floating.create_data(), plain.create_data()
+    pin.framesForwardKinematics(floating.model, data, q)
+    pin.framesForwardKinematics(plain.model, data_plain, q)
+    for frame in ("left_foot_link", "arm", "torso"):
+        np.testing.assert_allclose(
+            data.oMf[floating.frame_id(frame)].homogeneous,
+            data_plain.oMf[plain.frame_id(frame)].homogeneous,
+            atol=1e-12,
+        )

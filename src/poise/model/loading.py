@@ -85,6 +85,13 @@ def _check_joint_kind(model: pin.Model, joint_id: int) -> None:
             "q = (cos θ, sin θ)), which poise does not model; give it type 'revolute' and "
             f"<limit lower upper> in the file, or fix it with {_lock_hint([name])}"
         )
+    if joint_model.shortname() == "JointModelFreeFlyer":
+        raise ModelError(
+            f"joint {name!r} is a second free flyer (a URDF 'floating' joint below the root "
+            "link): poise adds the free-flyer root itself (or keeps a floating joint on a "
+            "massless root link); make it 'fixed' in the file, or fix it with "
+            f"{_lock_hint([name])}"
+        )
     if joint_model.nv != 1:
         raise ModelError(
             f"joint {name!r} ({joint_model.shortname()}) has {joint_model.nv} DoF; poise "

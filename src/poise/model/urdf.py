@@ -35,7 +35,7 @@ from poise.model.loading import (
 from poise.model.mannequin import Mannequin
 from poise.model.shapes import CollisionShape
 
-__all__ = ["check_urdf_joints", "export_urdf", "load_urdf", "urdf_string"]
+__all__ = ["check_urdf_joints", "export_urdf", "has_floating_root", "load_urdf", "urdf_string"]
 
 
 def _format(values: np.ndarray | list[float] | tuple[float, ...]) -> str:
@@ -153,7 +153,7 @@ def check_urdf_joints(root: ET.Element, lock_joints: JointLocks = ()) -> None:
     """
     locked = set(lock_joints)
     mimic = []
-    for joint in root.iter("joint"):
+    for joint in root.findall("joint"):
         name, kind = joint.get("name", "?"), joint.get("type", "?")
         if kind not in _MOVING_TYPES:
             continue
@@ -176,6 +176,31 @@ def check_urdf_joints(root: ET.Element, lock_joints: JointLocks = ()) -> None:
         )
 
 
+def _link_mass(link: ET.Element) -> float:
+    mass = link.find("inertial/mass")
+    try:
+        return float(mass.get("value", 0.0)) if mass is not None else 0.0
+    except ValueError:
+        return math.nan
+
+
+def _joint_link(joint: ET.Element, tag: str) -> str | None:
+    element = joint.find(tag)
+    return None if element is None else element.get("link")
+
+
+def has_floating_root(root: ET.Element) -> bool:
+    """Whether the URDF carries its own free flyer: a massless root link (``world``) whose
+    only joint is ``floating`` (files written for simulators that need one)."""
+    joints = root.findall("joint")
+    children = {_joint_link(joint, "child") for joint in joints}
+    roots = [link for link in root.findall("link") if link.get("name") not in children]
+    if len(roots) != 1 or _link_mass(roots[0]) != 0.0:
+        return False
+    below = [joint for joint in joints if _joint_link(joint, "parent") == roots[0].get("name")]
+    return len(below) == 1 and below[0].get("type") == "floating"
+
+
 def load_urdf(
     path: str | os.PathLike[str],
     contact_sites: Mapping[str, SiteSpec] | None = None,
@@ -196,7 +221,9 @@ def load_urdf(
     the height spanned by the frames in the neutral configuration. ``lock_joints``
     names joints to fix at 0, or maps them to the value they are fixed at [rad, m]
     (fingers, mimic or massless joints, continuous joints); their links join the
-    parent body. Fixed URDF joints become frames of their parent joint.
+    parent body. Fixed URDF joints become frames of their parent joint. A file with
+    its own ``floating`` joint under a massless root link keeps it as the free-flyer
+    root, under its own name.
     ``max_torques`` maps joint names to τ_max [N·m] replacing the file's efforts.
     """
     source = Path(path)
@@ -210,7 +237,10 @@ def load_urdf(
         raise ModelError(f"cannot load URDF {str(source)!r}: not XML ({error})") from error
     check_urdf_joints(tree.getroot(), lock_joints)
     try:
-        model = pin.buildModelFromUrdf(str(source), pin.JointModelFreeFlyer(), root_joint)
+        if has_floating_root(tree.getroot()):
+            model = pin.buildModelFromUrdf(str(source))
+        else:
+            model = pin.buildModelFromUrdf(str(source), pin.JointModelFreeFlyer(), root_joint)
     except (RuntimeError, ValueError) as error:
         raise ModelError(f"cannot load URDF {str(source)!r}: {error}") from error
     model = lock_model_joints(model, lock_joints)
