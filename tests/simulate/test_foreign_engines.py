@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from poise.errors import SimulationError
 from poise.simulate.engines import MujocoEngine, PinocchioEngine
 from poise.simulate.engines.box import build_box
 
@@ -28,3 +29,12 @@ def test_body_resting_exactly_on_the_ground_is_held_from_the_first_step(
     step = engine.step(np.zeros(0), 1e-3)
     assert step.total_contact_force()[2] == pytest.approx(MASS * GRAVITY, rel=0.01)
     assert abs(step.v[2]) < 1e-4
+
+
+def test_geoms_mode_refuses_a_body_without_collision_shapes() -> None:
+    """A loaded model has no collision shapes: with collision='geoms' it would fall through
+    the floor with no contact force; the engine names the mode to use instead."""
+    box = build_box(MASS, (0.2, 0.1, HALF_HEIGHT))
+    assert not any(segment.collision for segment in box.segments)
+    with pytest.raises(SimulationError, match=r"has no collision shapes .* collision='points'"):
+        MujocoEngine(box, collision="geoms")

@@ -222,6 +222,12 @@ def build_mujoco_xml(
     """Return the MJCF text of ``mannequin`` in the environment ``planes`` (module docstring)."""
     if collision not in COLLISION_MODES:
         raise SimulationError(f"collision must be one of {COLLISION_MODES}, got {collision!r}")
+    if collision == "geoms" and not any(segment.collision for segment in mannequin.segments):
+        raise SimulationError(
+            f"collision='geoms': mannequin {mannequin.model.name!r} has no collision shapes "
+            "(a model loaded from a file has none), so nothing would touch the planes; use "
+            "collision='points' (its contact points)"
+        )
     root = ET.fromstring(mjcf_string(mannequin))
     option = root.find("option")
     if option is None:
