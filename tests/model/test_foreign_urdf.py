@@ -341,3 +341,25 @@ def test_file_with_its_own_floating_root_keeps_it(tmp_path: Path) -> None:
             data_plain.oMf[plain.frame_id(frame)].homogeneous,
             atol=1e-12,
         )
+
+
+def test_mjcf_equalities_are_named(tmp_path: Path) -> None:
+    """Pinocchio drops MJCF <equality>: a joint coupling or a loop is named with its fix, a
+    coupling whose joint is locked loads, an inactive one is ignored."""
+    mannequin = load_urdf(_write_biped(tmp_path / "b.urdf"), contact_sites=SOLES)
+    text = export_mjcf(mannequin, tmp_path / "b.xml").read_text(encoding="utf-8")
+    couple = '<equality><joint joint1="left_hip_pitch" joint2="right_hip_pitch"/></equality>'
+    cases = {
+        couple: r"couples joints \['left_hip_pitch', 'right_hip_pitch'\], .* lock_joints=",
+        '<equality><weld name="w" body1="arm"/></equality>': r"<weld> closes a loop \(w\)",
+    }
+    for element, message in cases.items():
+        (tmp_path / "e.xml").write_text(text.replace("</mujoco>", element + "</mujoco>"))
+        with pytest.raises(ModelError, match=message):
+            load_mjcf(tmp_path / "e.xml")
+    (tmp_path / "e.xml").write_text(text.replace("</mujoco>", couple + "</mujoco>"))
+    locked = load_mjcf(tmp_path / "e.xml", lock_joints=["right_hip_pitch"])
+    assert locked.joint_names == ("left_hip_pitch", "shoulder")
+    inactive = couple.replace("<joint ", '<joint active="false" ')
+    (tmp_path / "e.xml").write_text(text.replace("</mujoco>", inactive + "</mujoco>"))
+    assert load_mjcf(tmp_path / "e.xml").nv == mannequin.nv

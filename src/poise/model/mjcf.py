@@ -49,7 +49,7 @@ from poise.model.loading import (
 )
 from poise.model.mannequin import Mannequin
 
-__all__ = ["export_mjcf", "load_mjcf", "mjcf_string", "mujoco_qpos"]
+__all__ = ["check_mjcf_equalities", "export_mjcf", "load_mjcf", "mjcf_string", "mujoco_qpos"]
 
 SITE_THICKNESS: Final[float] = 0.001  # [m], half thickness of a rectangle site's box
 POINT_SITE_RADIUS: Final[float] = 0.01  # [m], radius of a point site's sphere
@@ -306,6 +306,36 @@ def export_mjcf(mannequin: Mannequin, path: str | os.PathLike[str]) -> Path:
     return target
 
 
+def check_mjcf_equalities(root: ET.Element, lock_joints: JointLocks = ()) -> None:
+    """Raise :class:`ModelError` for the active ``<equality>`` constraints of an MJCF tree.
+
+    Pinocchio's parser drops them: a ``joint`` coupling would move as two independent
+    joints (unless one of them is in ``lock_joints``) and a ``connect`` or ``weld``
+    loop would open; poise models neither.
+    """
+    locked = set(lock_joints)
+    for equality in root.findall("equality"):
+        for constraint in equality:
+            if constraint.get("active", "true") == "false":
+                continue
+            if constraint.tag == "joint":
+                names = [
+                    str(constraint.get(key)) for key in ("joint1", "joint2") if constraint.get(key)
+                ]
+                if not locked.intersection(names):
+                    raise ModelError(
+                        f"MJCF <equality><joint> couples joints {names}, a coupling poise does "
+                        f"not model; fix the coupled joint with lock_joints={names[-1:]!r}, or "
+                        "remove the equality to move them independently"
+                    )
+            elif constraint.tag in ("connect", "weld"):
+                label = constraint.get("name") or constraint.get("body1") or constraint.get("site1")
+                raise ModelError(
+                    f"MJCF <equality><{constraint.tag}> closes a loop ({label}), which poise "
+                    "does not model (its bodies are a tree); remove it from the file"
+                )
+
+
 def load_mjcf(
     path: str | os.PathLike[str],
     contact_sites: Mapping[str, SiteSpec] | None = None,
@@ -324,7 +354,9 @@ def load_mjcf(
     ``rpy`` [rad] in that frame (as :func:`load_urdf`). ``lock_joints`` names joints to
     fix at 0, or maps them to their fixed value [rad, m] (as :func:`load_urdf`).
     τ_max is a joint's ``actuatorfrcrange``, else inf (motors are not read):
-    ``max_torques`` maps joint names to τ_max [N·m].
+    ``max_torques`` maps joint names to τ_max [N·m]. Active ``<equality>``
+    constraints, which Pinocchio drops, are a :class:`ModelError` (a joint
+    coupling unless a coupled joint is locked).
     """
     source = Path(path)
     if source.is_dir():
@@ -336,6 +368,7 @@ def load_mjcf(
         tree = ET.parse(source)
     except (RuntimeError, ValueError, ET.ParseError) as error:
         raise ModelError(f"cannot load MJCF {str(source)!r}: {error}") from error
+    check_mjcf_equalities(tree.getroot(), lock_joints)
     model = expand_composite_joints(model, body_joint_names(tree.getroot()))
     model = lock_model_joints(model, lock_joints)
     set_max_torques(model, max_torques)
