@@ -363,3 +363,24 @@ def test_mjcf_equalities_are_named(tmp_path: Path) -> None:
     inactive = couple.replace("<joint ", '<joint active="false" ')
     (tmp_path / "e.xml").write_text(text.replace("</mujoco>", inactive + "</mujoco>"))
     assert load_mjcf(tmp_path / "e.xml").nv == mannequin.nv
+
+
+def test_prismatic_joint_positions_are_metres(tmp_path: Path) -> None:
+    """A prismatic joint's posture value is metres, also with degrees=True (not converted as
+    an angle), and its range is stated in metres."""
+    text = _write_biped(tmp_path / "b.urdf").read_text(encoding="utf-8")
+    text = text.replace(
+        '<joint name="shoulder" type="revolute">', '<joint name="shoulder" type="prismatic">'
+    )
+    text = text.replace(
+        'lower="-1.0" upper="1" effort="10"', 'lower="-0.1" upper="0.2" effort="10"'
+    )
+    (tmp_path / "p.urdf").write_text(text, encoding="utf-8")
+    mannequin = load_urdf(tmp_path / "p.urdf", contact_sites=SOLES)
+    q = mannequin.posture({"shoulder": 0.15, "left_hip_pitch": 10.0}, degrees=True)
+    assert q[mannequin.joint("shoulder").idx_q] == pytest.approx(0.15)
+    assert q[mannequin.joint("left_hip_pitch").idx_q] == pytest.approx(np.radians(10.0))
+    with pytest.raises(
+        ModelError, match=r"'shoulder' \(prismatic\): position 0.5 m outside .*\[-0.1, 0.2\] m"
+    ):
+        mannequin.posture({"shoulder": 0.5}, degrees=True)

@@ -246,7 +246,8 @@ class Mannequin:
         ischial and thigh sites on the seat plane z = :attr:`seat_height`).
 
         A mapping ``{joint name: angle}`` sets those joints (others zero), in
-        radians or, with ``degrees=True``, in degrees. The root is then placed
+        radians or, with ``degrees=True``, in degrees (a prismatic joint of a loaded
+        model: always its position in metres). The root is then placed
         upright with the lowest point of the soles on z = 0, or, when
         ``contacts`` names sites, with those sites resting on z = 0 (rectangles
         flat). Unknown joints and angles outside the range of motion raise

@@ -148,9 +148,19 @@ def resolve_joint_name(mannequin: Mannequin, name: str) -> str:
     raise ModelError(f"unknown joint {name!r}; joints are {names}")
 
 
+def _unit(mannequin: Mannequin, name: str) -> str:
+    return "m" if mannequin.joint(name).kind == "prismatic" else "rad"
+
+
 def _check_angle(mannequin: Mannequin, name: str, value: float, degrees: bool) -> None:
     joint = mannequin.joint(name)
     if not (joint.lower - LIMIT_TOLERANCE <= value <= joint.upper + LIMIT_TOLERANCE):
+        if joint.kind == "prismatic":
+            shown = (
+                f"{value:.6g} m outside its range of motion "
+                f"[{joint.lower:.6g}, {joint.upper:.6g}] m"
+            )
+            raise ModelError(f"joint {joint.name!r} (prismatic): position {shown}")
         if degrees:
             shown = (
                 f"{math.degrees(value):.6g} deg outside its range of motion "
@@ -178,7 +188,8 @@ def _check_default_angles(mannequin: Mannequin, given: set[str]) -> None:
     ]
     if outside:
         ranges = ", ".join(
-            f"{joint.name!r} [{joint.lower:.6g}, {joint.upper:.6g}] rad" for joint in outside
+            f"{joint.name!r} [{joint.lower:.6g}, {joint.upper:.6g}] {_unit(mannequin, joint.name)}"
+            for joint in outside
         )
         example = ", ".join(
             f"{joint.name!r}: {min(max(0.0, joint.lower), joint.upper):.6g}" for joint in outside
@@ -201,7 +212,8 @@ def _configuration_from_angles(
             raise ModelError(f"joint {name!r}: angle must be a number, got {raw!r}") from None
         if not math.isfinite(value):
             raise ModelError(f"joint {name!r}: angle must be finite, got {raw!r}")
-        radians = math.radians(value) if degrees else value
+        prismatic = mannequin.joint(name).kind == "prismatic"
+        radians = math.radians(value) if degrees and not prismatic else value
         _check_angle(mannequin, name, radians, degrees)
         q[mannequin.joint(name).idx_q] = radians
     return q
