@@ -168,6 +168,9 @@ def test_joints_poise_does_not_model_are_named_with_the_fix(tmp_path: Path) -> N
         ("revolute", '<limit effort="10" velocity="5"/>', ""): (
             r"URDF joint 'shoulder' \(revolute\) has no lower, upper in its <limit>"
         ),
+        ("revolute", '<limit lower="0" upper="0" effort="10" velocity="5"/>', ""): (
+            r"URDF joint 'shoulder' \(revolute\) has the range \[0, 0\]: no motion"
+        ),
         ("revolute", '<limit lower="-1" upper="1" velocity="5"/>', ""): (
             r"URDF joint 'shoulder' \(revolute\) has no effort in its <limit>"
         ),

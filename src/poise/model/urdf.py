@@ -143,11 +143,29 @@ def export_urdf(mannequin: Mannequin, path: str | os.PathLike[str]) -> Path:
 _MOVING_TYPES = ("revolute", "continuous", "prismatic")
 
 
+def _check_range(name: str, kind: str, limit: ET.Element) -> None:
+    """Raise :class:`ModelError` unless ``limit`` gives a range lower < upper [rad or m]."""
+    try:
+        lower, upper = float(limit.get("lower", "")), float(limit.get("upper", ""))
+    except ValueError:
+        raise ModelError(
+            f"URDF joint {name!r} ({kind}): <limit lower upper> must be numbers, got "
+            f"{limit.get('lower')!r}, {limit.get('upper')!r}"
+        ) from None
+    if not lower < upper:
+        raise ModelError(
+            f"URDF joint {name!r} ({kind}) has the range [{lower:g}, {upper:g}]: no motion "
+            "(some files write 0 0 for 'unlimited'); give its range of motion, make it "
+            f"'fixed', or fix it with lock_joints=[{name!r}]"
+        )
+
+
 def check_urdf_joints(root: ET.Element, lock_joints: JointLocks = ()) -> None:
     """Raise :class:`ModelError` for the joints of a URDF tree that poise cannot load as written.
 
     A revolute or prismatic joint needs ``<limit lower upper effort velocity>``
-    (URDF requires them; the parser's own message does not name the joint); a
+    (URDF requires them; the parser's own message does not name the joint) with
+    lower < upper; a
     ``<mimic>`` joint, which Pinocchio would move as an independent joint, must be
     in ``lock_joints``.
     """
@@ -166,6 +184,8 @@ def check_urdf_joints(root: ET.Element, lock_joints: JointLocks = ()) -> None:
                 "add <limit lower=... upper=... [rad or m] effort=... [N·m or N] "
                 "velocity=...> to the file"
             )
+        if limit is not None and not missing and kind != "continuous" and name not in locked:
+            _check_range(name, kind, limit)
         if joint.find("mimic") is not None and name not in locked:
             mimic.append(name)
     if mimic:
