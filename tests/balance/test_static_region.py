@@ -358,3 +358,32 @@ def test_the_region_boundary_agrees_with_the_independent_lp_a_micrometre_away() 
             assert not _independent_lp_feasible(
                 stance, np.array([*(point - 1e-6 * inward), 1.0]), 70.0
             )
+
+
+def _feet_and_wall_hand(mu_feet: float, mu_hand: float) -> Stance:
+    feet = [Contact.rectangle([0.0, y, 0.0], [0, 0, 1], 0.12, 0.05, mu_feet) for y in (-0.12, 0.12)]
+    hand = Contact.point([0.45, 0.2, 1.2], [-1.0, 0.0, 0.0], mu_hand, tangent=[0.0, 1.0, 0.0])
+    return Stance([*feet, hand])
+
+
+@settings(max_examples=10, deadline=None)
+@given(
+    st.floats(min_value=0.0, max_value=1.2),
+    st.floats(min_value=0.0, max_value=1.2),
+    st.floats(min_value=1.0, max_value=2.0),
+    st.lists(st.tuples(st.floats(-0.3, 1.0), st.floats(-0.4, 0.4)), min_size=5, max_size=5),
+)
+def test_more_friction_never_shrinks_the_region(
+    mu_feet: float, mu_hand: float, factor: float, probes: list[tuple[float, float]]
+) -> None:
+    """Multiplying every μ by a factor ≥ 1 (from μ = 0 up) gives a region containing the
+    first one: its vertices stay inside and no CoM margin decreases."""
+    low = _feet_and_wall_hand(mu_feet, mu_hand)
+    high = _feet_and_wall_hand(mu_feet * factor, mu_hand * factor)
+    small = balance.static_com_region(low, edges=4)
+    large = balance.static_com_region(high, edges=4)
+    for vertex in small:
+        assert signed_distance(large, vertex) >= -1e-7
+    for x, y in probes:
+        before = balance.com_margin(low, [x, y, 1.0], edges=4)
+        assert balance.com_margin(high, [x, y, 1.0], edges=4) >= before - 1e-7
