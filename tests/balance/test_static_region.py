@@ -387,3 +387,26 @@ def test_more_friction_never_shrinks_the_region(
     for x, y in probes:
         before = balance.com_margin(low, [x, y, 1.0], edges=4)
         assert balance.com_margin(high, [x, y, 1.0], edges=4) >= before - 1e-7
+
+
+@pytest.mark.parametrize("friction", ["pyramid", "exact"])
+def test_a_line_contact_and_a_single_point_hold_a_com_exactly_above_them(friction: str) -> None:
+    """Degenerate regions: a line contact's is its segment, a point's is the point. A CoM
+    above them is balanced with margin 0; 1 mm beside it is not, margin −1 mm; beyond the
+    segment's end the margin is minus the distance to that end."""
+    line = Stance([Contact.line((0.0, 0.0, 0.0), (0.4, 0.0, 0.0), (0, 0, 1), 0.6)])
+    point = Stance([Contact.point((0.1, 0.2, 0.0), (0, 0, 1), 0.6)])
+    _same_polygon(
+        compute_static_com_region(line, friction=friction).vertices,
+        np.array([[0.0, 0.0], [0.4, 0.0]]),
+        1e-9,
+    )
+    _same_polygon(
+        compute_static_com_region(point, friction=friction).vertices, np.array([[0.1, 0.2]]), 1e-9
+    )
+    for stance, on, beside in ((line, [0.2, 0.0], [0.2, 1e-3]), (point, [0.1, 0.2], [0.1, 0.201])):
+        assert balance.com_margin(stance, [*on, 1.0]) == 0.0
+        assert balance.is_statically_balanced(stance, 70.0, [*on, 1.0], friction=friction)
+        assert balance.com_margin(stance, [*beside, 1.0]) == pytest.approx(-1e-3, rel=1e-12)
+        assert not balance.is_statically_balanced(stance, 70.0, [*beside, 1.0], friction=friction)
+    assert balance.com_margin(line, [0.7, 0.4, 1.0]) == pytest.approx(-0.5, rel=1e-12)
