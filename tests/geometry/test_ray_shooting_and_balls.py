@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import cdd
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -135,10 +136,25 @@ def _lp_contains(R: np.ndarray, V: np.ndarray, x: np.ndarray) -> bool:
     return bool(result.status == 0)
 
 
+def _cdd_ray_length(
+    R: np.ndarray, V: np.ndarray, origin: np.ndarray, direction: np.ndarray
+) -> float:
+    """Exit length of origin + t d from pos(R) ⊕ conv(V), from cddlib's H-form b − A x ≥ 0:
+    the least (b − A o) / (A d) over the rows with A d > 0."""
+    rows = [[1.0, *vertex] for vertex in V] + [[0.0, *ray] for ray in R.T]
+    matrix = cdd.matrix_from_array(rows, rep_type=cdd.RepType.GENERATOR)
+    table = np.array(cdd.copy_inequalities(cdd.polyhedron_from_matrix(matrix)).array, dtype=float)
+    offsets, normals = table[:, 0], -table[:, 1:]  # normals · x ≤ offsets
+    rates = normals @ direction
+    slack = offsets - normals @ origin
+    return float(np.min(slack[rates > 0.0] / rates[rates > 0.0]))
+
+
 @settings(max_examples=15)
 @given(seed=seeds)
 def test_lp_ray_length_in_a_cone_plus_polytope_matches_bisection(seed: int) -> None:
-    """In pos(R) ⊕ conv(V), the LP length equals bisection on an independent LP membership."""
+    """In pos(R) ⊕ conv(V), the LP length equals cddlib's closed form to 1e-9 (relative),
+    and bisection on an independent LP membership to that LP's feasibility tolerance."""
     rng = np.random.default_rng(seed)
     R = pointed_generators(seed, 3, 3)
     V = rng.normal(size=(4, 3))
@@ -148,6 +164,7 @@ def test_lp_ray_length_in_a_cone_plus_polytope_matches_bisection(seed: int) -> N
     length = shooter.compute_ray_length(origin, direction)
     if np.isfinite(length):
         brute = _bisection(lambda x: _lp_contains(R, V, x), origin, direction, far=50.0)
-        assert length == pytest.approx(brute, abs=1e-6)
+        assert length == pytest.approx(brute, abs=1e-6)  # linprog feasibility 1e-7, not 50/2⁶⁰
+        assert length == pytest.approx(_cdd_ray_length(R, V, origin, direction), rel=1e-9)
     else:
         assert _lp_contains(R, V, origin + 50.0 * direction)
