@@ -157,3 +157,15 @@ def test_bad_polygons_are_rejected() -> None:
         compute_energy_margin(np.zeros((3, 2)), np.zeros(3))
     with pytest.raises(GeometryError, match="at least one edge"):
         compute_energy_margin(np.zeros((3, 3)), np.zeros(3))
+
+
+def test_a_clockwise_or_non_convex_order_is_refused() -> None:
+    """Clockwise corners (which would flip every edge's sign: −0.022 m for a CoM well
+    inside) and a crossed order raise GeometryError naming the vertices and the fix."""
+    com = np.array([0.0, 0.0, 0.9])
+    with pytest.raises(GeometryError, match="vertices must be convex and counter-clockwise"):
+        compute_energy_margin(SQUARE[::-1], com)
+    with pytest.raises(GeometryError, match="convex_hull"):
+        compute_energy_margin(SQUARE[[0, 2, 1, 3]], com)
+    collinear = np.array([[0.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.2, 0.0, 0.0]])
+    assert compute_energy_margin(collinear, np.array([0.05, 0.0, 0.9])) == 0.0

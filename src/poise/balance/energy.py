@@ -30,6 +30,7 @@ from typing import Final
 import numpy as np
 
 from poise.errors import GeometryError, ShapeError
+from poise.geometry.polygon import COLLINEAR_TOLERANCE
 
 __all__ = ["MINIMUM_EDGE_LENGTH", "compute_edge_energy_margins", "compute_energy_margin"]
 
@@ -48,15 +49,29 @@ def _check_inputs(vertices: object, com: object) -> tuple[np.ndarray, np.ndarray
         raise ShapeError(f"com must have shape (3,), got {centre.shape}")
     if not (np.all(np.isfinite(polygon)) and np.all(np.isfinite(centre))):
         raise ShapeError("vertices and com must be finite")
+    if polygon.shape[0] >= 3:
+        # the sign of each edge's term is its side seen from above: the (x, y) polygon must
+        # be convex and counter-clockwise, or a CoM inside would get a negative margin
+        edges = np.roll(polygon[:, :2], -1, axis=0) - polygon[:, :2]
+        following = np.roll(edges, -1, axis=0)
+        turns = edges[:, 0] * following[:, 1] - edges[:, 1] * following[:, 0]
+        extent = float(np.max(np.ptp(polygon[:, :2], axis=0)))
+        if np.any(turns < -COLLINEAR_TOLERANCE * extent * extent):
+            raise GeometryError(
+                f"vertices must be convex and counter-clockwise seen from above (world z up), "
+                f"got {polygon.shape[0]} vertices with a clockwise turn; order them as "
+                "convex_hull(vertices[:, :2]) does (the support polygon's order)"
+            )
     return polygon, centre
 
 
 def compute_edge_energy_margins(vertices: object, com: object) -> np.ndarray:
     r"""Return the signed :math:`\pm\Delta h_i` [m] of every edge ``vertices[i] → vertices[i+1]``.
 
-    ``vertices`` (k, 3) [m]: the support polygon, counter-clockwise seen from above
-    (world z up); ``com`` (3,) [m]. An edge whose outer side holds the CoM
-    projection gets a negative value.
+    ``vertices`` (k, 3) [m]: the support polygon, convex and counter-clockwise seen from
+    above (world z up; a clockwise or non-convex order raises
+    :class:`~poise.errors.GeometryError`); ``com`` (3,) [m]. An edge whose outer side
+    holds the CoM projection gets a negative value.
     """
     polygon, centre = _check_inputs(vertices, com)
     margins = []
