@@ -2,7 +2,8 @@ r"""A plain, JSON-ready description of a 3-D scene: the mannequin along a motion
 
 :func:`build_scene` runs Pinocchio's forward kinematics on each configuration
 :math:`q_k` and places every segment's solids (the boxes, capsules and spheres
-the model layer sizes from the segment lengths, :mod:`poise.model.shapes`) in
+the model layer sizes from the segment lengths, :mod:`poise.model.shapes`, or for a
+model loaded from URDF/MJCF the shapes :mod:`poise.report.scene_shapes` draws) in
 the world: a solid at :math:`(p_S, R_S)` in its segment frame :math:`\{B\}`
 whose world placement is :math:`(p_{WB}, R_{WB})` is at
 
@@ -35,6 +36,7 @@ import pinocchio as pin
 
 from poise.errors import DataError, ShapeError
 from poise.model.mannequin import Mannequin
+from poise.model.shapes import CollisionShape
 from poise.report._arrays import as_matrix, as_times
 from poise.report.palette import COLORS
 from poise.report.scene_contacts import (
@@ -42,6 +44,7 @@ from poise.report.scene_contacts import (
     build_contact_elements,
     build_external_arrows,
 )
+from poise.report.scene_shapes import compute_drawn_shapes
 
 __all__ = ["SCENE_FORMAT", "build_scene"]
 
@@ -72,10 +75,12 @@ def _per_frame(name: str, value: Any, count: int) -> list[Any]:
     return items
 
 
-def _solids(mannequin: Mannequin) -> list[dict[str, Any]]:
+def _solids(
+    mannequin: Mannequin, shapes: tuple[tuple[CollisionShape, ...], ...]
+) -> list[dict[str, Any]]:
     solids = []
-    for segment in mannequin.segments:
-        for index, shape in enumerate(segment.collision):
+    for segment, solid_shapes in zip(mannequin.segments, shapes, strict=True):
+        for index, shape in enumerate(solid_shapes):
             solids.append(
                 {
                     "name": f"{segment.name}:{index}",
@@ -85,20 +90,19 @@ def _solids(mannequin: Mannequin) -> list[dict[str, Any]]:
                 }
             )
     if not solids:
-        raise DataError(
-            f"mannequin {mannequin.model.name!r} has no segment solids to draw; "
-            "build it with poise.model.build_mannequin, which sizes them from segment lengths"
-        )
+        raise DataError(f"mannequin {mannequin.model.name!r} has no segment to draw")
     return solids
 
 
-def _poses(mannequin: Mannequin, data: pin.Data) -> list[list[float]]:
+def _poses(
+    mannequin: Mannequin, data: pin.Data, shapes: tuple[tuple[CollisionShape, ...], ...]
+) -> list[list[float]]:
     poses = []
-    for segment in mannequin.segments:
+    for segment, solid_shapes in zip(mannequin.segments, shapes, strict=True):
         placement = data.oMf[mannequin.frame_id(segment.frame)]
         rotation = np.asarray(placement.rotation)
         translation = np.asarray(placement.translation)
-        for shape in segment.collision:
+        for shape in solid_shapes:
             position = translation + rotation @ shape.position
             orientation = rotation @ shape.rotation
             poses.append([*position.tolist(), *orientation.reshape(9).tolist()])
@@ -168,14 +172,15 @@ def build_scene(
     applied = _per_frame("external_wrenches", external_wrenches, count)
     model = mannequin.model
     data = mannequin.create_data()
-    solids = _solids(mannequin)
+    shapes = compute_drawn_shapes(mannequin)
+    solids = _solids(mannequin, shapes)
     frames = []
     positions: list[list[float]] = []
     for index in range(count):
         q = qs[index]
         pin.framesForwardKinematics(model, data, q)
         com = np.asarray(pin.centerOfMass(model, data, q, False))
-        poses = _poses(mannequin, data)
+        poses = _poses(mannequin, data, shapes)
         positions.extend(pose[:3] for pose in poses)
         elements = build_contact_elements(
             mannequin,
