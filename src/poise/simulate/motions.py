@@ -74,13 +74,16 @@ def check_contact_sites(mannequin: Any, names: Iterable[str]) -> None:
     if not isinstance(getattr(mannequin, "contact_sites", None), Mapping):
         raise ModelError(
             f"mannequin must be a Mannequin with contact sites, got {type(mannequin).__name__}; "
-            "build it with poise.model.build_mannequin"
+            "build it with poise.model.build_mannequin, or load_urdf/load_mjcf with "
+            "contact_sites"
         )
     missing = [name for name in names if name not in mannequin.contact_sites]
     if missing:
         raise ModelError(
-            f"mannequin must have the contact sites {missing}; build it with "
-            "poise.model.build_mannequin"
+            f"mannequin must have the contact sites {missing}, it has "
+            f"{sorted(mannequin.contact_sites)}; build_mannequin gives them all, and a model "
+            "loaded by load_urdf/load_mjcf gets them from contact_sites={name: {'frame': …, "
+            "'shape': …, 'half_length': …, 'half_width': …}}"
         )
 
 
