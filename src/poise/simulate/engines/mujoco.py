@@ -351,7 +351,16 @@ class MujocoEngine:
                 self._point_geoms[int(geom)] = index
         self._warnings = np.zeros(int(mujoco.mjtWarning.mjNWARNING), dtype=int)
         self._force = np.zeros(6)
-        self._jacobian = np.zeros((3, self._mujoco_model.nv))
+        # The contact points and the planes as arrays, for readings computed all at once.
+        self._point_bodies = np.array([body for body, _ in self._point_local], dtype=int)
+        self._point_offsets = np.array([local for _, local in self._point_local]).reshape(-1, 3)
+        self._point_names = tuple(point.name for point in self.contact_points)
+        self._plane_normals = np.array([plane.normal for plane in self.planes]).reshape(-1, 3)
+        self._plane_offsets = np.einsum(
+            "pi,pi->p", self._plane_normals, np.array([plane.point for plane in self.planes])
+        )
+        self._plane_names = tuple(plane.name for plane in self.planes)
+        self._jacobians = np.zeros((len(self._point_local), 3, self._mujoco_model.nv))
 
     @property
     def mujoco_model(self) -> mujoco.MjModel:
@@ -449,7 +458,7 @@ class MujocoEngine:
         model, data = self._mujoco_model, self._mujoco_data
         count = len(self.contact_points)
         forces = np.zeros((count, 3))
-        touched: dict[int, int] = {}
+        touched = np.full(count, -1)  # index of the plane each point touches, -1 if none
         for contact_index in range(data.ncon):
             contact = data.contact[contact_index]
             geoms = (int(contact.geom1), int(contact.geom2))
@@ -463,44 +472,46 @@ class MujocoEngine:
             if point is None:
                 point = self._nearest_point(np.array(contact.pos))
             mujoco.mj_contactForce(model, data, contact_index, self._force)
-            frame = np.array(contact.frame).reshape(3, 3)
             # mj_contactForce: the force of geom1 on geom2, in the contact frame (rows).
-            world = frame.T @ self._force[0:3]
+            world = self._force[0:3] @ contact.frame.reshape(3, 3)
             forces[point] += world if body_side == 1 else -world
             touched[point] = plane_index
-        readings = []
-        for index, (body, local) in enumerate(self._point_local):
-            rotation = data.xmat[body].reshape(3, 3)
-            position = data.xpos[body] + rotation @ local
-            if (
-                index in touched
-                and float(self.planes[touched[index]].normal @ forces[index]) > FORCE_TOLERANCE
-            ):
-                plane = self.planes[touched[index]]
-                # The body point's velocity, J_p(point) qvel (world frame).
-                mujoco.mj_jac(model, data, self._jacobian, None, position, body)
-                point_velocity = self._jacobian @ data.qvel
-                slip = point_velocity - float(plane.normal @ point_velocity) * plane.normal
-                state = (
-                    "sliding" if float(np.linalg.norm(slip)) > SLIP_SPEED_TOLERANCE else "active"
-                )
-            else:
-                plane = min(self.planes, key=lambda p: abs(p.signed_distance(position)))
-                slip = np.zeros(3)
-                forces[index] = 0.0
-                state = "separated"
-            readings.append(
-                ContactReading(
-                    name=self.contact_points[index].name,
-                    state=state,
-                    plane=plane.name,
-                    position=position,
-                    force=forces[index],
-                    slip_velocity=slip,
-                    distance=plane.signed_distance(position),
-                )
+        # Every point at once: p = x_B + R_B p_local; n · (p − o) to every plane.
+        positions = data.xpos[self._point_bodies] + np.einsum(
+            "kij,kj->ki", data.xmat[self._point_bodies].reshape(-1, 3, 3), self._point_offsets
+        )
+        distances = (positions @ self._plane_normals.T) - self._plane_offsets  # (k, planes)
+        normal_force = np.einsum("ki,ki->k", forces, self._plane_normals[np.maximum(touched, 0)])
+        loaded = (touched >= 0) & (normal_force > FORCE_TOLERANCE)
+        # A loaded point reads the plane it touches; any other the nearest plane.
+        plane_of = np.where(loaded, touched, np.argmin(np.abs(distances), axis=1))
+        slips = np.zeros((count, 3))
+        for index in np.flatnonzero(loaded):
+            # The body point's velocity, J_p(point) qvel (world frame).
+            body = self._point_bodies[index]
+            mujoco.mj_jac(model, data, self._jacobians[index], None, positions[index], body)
+        if loaded.any():
+            velocities = self._jacobians[loaded] @ data.qvel
+            normals = self._plane_normals[plane_of[loaded]]
+            normal_speed = np.einsum("ki,ki->k", velocities, normals)
+            slips[loaded] = velocities - normal_speed[:, None] * normals
+        forces[~loaded] = 0.0
+        sliding = np.einsum("ki,ki->k", slips, slips) > SLIP_SPEED_TOLERANCE**2
+        own_distance = distances[np.arange(count), plane_of]
+        for array in (positions, forces, slips):
+            array.setflags(write=False)
+        return tuple(
+            ContactReading(
+                name=self._point_names[index],
+                state=("sliding" if sliding[index] else "active") if loaded[index] else "separated",
+                plane=self._plane_names[plane_of[index]],
+                position=positions[index],
+                force=forces[index],
+                slip_velocity=slips[index],
+                distance=float(own_distance[index]),
             )
-        return tuple(readings)
+            for index in range(count)
+        )
 
     def _nearest_point(self, position: np.ndarray) -> int:
         """Index of the contact point nearest a MuJoCo contact position (``collision="geoms"``)."""
