@@ -19,7 +19,7 @@ from poise.contact.stance import Stance
 from poise.errors import ScenarioError
 from poise.scenario.build import BuiltScenario, build_scenario
 from poise.scenario.load import load_scenario
-from poise.scenario.schema import MannequinBody, Scenario
+from poise.scenario.schema import MannequinBody, ModelBody, Scenario
 
 __all__ = ["analyze", "analyze_scenario", "describe_inputs"]
 
@@ -61,6 +61,32 @@ def describe_inputs(built: BuiltScenario) -> dict[str, Any]:
             "mannequin": {"stature": body.stature, "mass": body.mass, "sex": body.sex},
             "posture": body.posture if isinstance(body.posture, str) else dict(body.posture),
         }
+    elif isinstance(body, ModelBody):
+        mannequin: Any = built.mannequin
+        description["body"] = {
+            body.format: body.written,
+            "path": str(body.path),
+            "contact_sites": {
+                name: {
+                    key: list(value) if isinstance(value, tuple) else value
+                    for key, value in spec.items()
+                }
+                for name, spec in body.contact_sites.items()
+            },
+            "stature": float(mannequin.stature),
+            "mass": float(mannequin.mass),
+            "posture": body.posture if isinstance(body.posture, str) else dict(body.posture),
+        }
+        if body.lock_joints:
+            locks = body.lock_joints
+            description["body"]["lock_joints"] = (
+                list(locks) if isinstance(locks, tuple) else dict(locks)
+            )
+        if body.max_torques:
+            description["body"]["max_torques"] = dict(body.max_torques)
+        if body.ground is not None:
+            description["body"]["ground"] = list(body.ground)
+        description["units"].update({"max_torques": "N·m", "rpy": "rad"})
     else:
         description["body"] = {"mass": body.mass, "com": list(body.com)}
         if body.com_velocity is not None:

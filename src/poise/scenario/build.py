@@ -20,7 +20,14 @@ from poise.contact.kinematics import build_stance_kinematics
 from poise.contact.stance import Stance
 from poise.errors import ContactError, ModelError, ScenarioError
 from poise.scenario.document import locate_error
-from poise.scenario.schema import ContactDescription, MannequinBody, PointMassBody, Scenario
+from poise.scenario.model_body import build_model_body
+from poise.scenario.schema import (
+    ContactDescription,
+    MannequinBody,
+    ModelBody,
+    PointMassBody,
+    Scenario,
+)
 
 __all__ = ["BuiltScenario", "build_contact", "build_scenario"]
 
@@ -35,7 +42,8 @@ class BuiltScenario:
         placed_stance: every contact in world coordinates (sites placed at ``q``).
         mass: body mass [kg]; com: CoM [m, world] (3,).
         com_velocity: CoM velocity [m/s] (3,) or ``None``; leg_length [m] or ``None``.
-        mannequin: the mannequin, or ``None`` for a point mass.
+        mannequin: the mannequin (built, or loaded from a URDF/MJCF file), or ``None``
+            for a point mass.
         configuration: its configuration q (nq,), or ``None``.
         friction_options: keyword arguments ``friction``, ``edges``, ``approximation``
             of the balance functions.
@@ -153,6 +161,11 @@ def _build_scenario(scenario: Scenario) -> BuiltScenario:
                 configuration = mannequin.posture(dict(body.posture), degrees=True)
         except ModelError as error:
             raise ScenarioError(f"body.posture: {error}") from error
+        data = mannequin.create_data()
+        com = np.array(pin.centerOfMass(mannequin.model, data, configuration), dtype=float)
+        mass = float(mannequin.mass)
+    elif isinstance(body, ModelBody):
+        mannequin, configuration = build_model_body(body)
         data = mannequin.create_data()
         com = np.array(pin.centerOfMass(mannequin.model, data, configuration), dtype=float)
         mass = float(mannequin.mass)

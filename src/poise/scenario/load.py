@@ -27,14 +27,17 @@ from poise.scenario.fields import (
     read_vector,
     require,
 )
+from poise.scenario.model_body import read_model_body
 from poise.scenario.schema import (
     CONTACT_TYPES,
     FRICTION_APPROXIMATIONS,
     FRICTION_MODELS,
+    MODEL_FORMATS,
     SCENARIO_VERSIONS,
     ContactDescription,
     FrictionDescription,
     MannequinBody,
+    ModelBody,
     PointMassBody,
     Scenario,
 )
@@ -112,7 +115,10 @@ def _parse_scenario(document: Any, source: Path | None, lines: Mapping[str, int]
     version = require(top, "version", "", "version: 1")
     if isinstance(version, bool) or version not in SCENARIO_VERSIONS:
         raise fail("version", f"one of {SCENARIO_VERSIONS}", version, "write `version: 1`")
-    body = _read_body(require(top, "body", "", "a point mass or a mannequin"))
+    body = _read_body(
+        require(top, "body", "", "a point mass, a mannequin, or a `urdf:` or `mjcf:` model"),
+        source,
+    )
     contacts_value = require(top, "contacts", "", "a list of contacts")
     if (
         isinstance(contacts_value, (str, bytes, Mapping))
@@ -128,7 +134,7 @@ def _parse_scenario(document: Any, source: Path | None, lines: Mapping[str, int]
                     f"{contact.path}.type",
                     "a contact type other than 'site' for a point-mass body",
                     "site",
-                    "use a mannequin body, or give the contact's position and normal",
+                    "use a mannequin or a model body, or give the contact's position and normal",
                 )
     friction = _read_friction(top.get("friction", {"model": "pyramid"}))
     sections = {
@@ -147,8 +153,10 @@ def _parse_scenario(document: Any, source: Path | None, lines: Mapping[str, int]
     )
 
 
-def _read_body(value: Any) -> PointMassBody | MannequinBody:
-    body = read_mapping(value, "body", "a mapping (a point mass or a mannequin)")
+def _read_body(value: Any, source: Path | None) -> PointMassBody | MannequinBody | ModelBody:
+    body = read_mapping(value, "body", "a mapping (a point mass, a mannequin or a model file)")
+    if "mannequin" not in body and any(kind in body for kind in MODEL_FORMATS):
+        return read_model_body(body, source)
     if "mannequin" in body:
         check_keys(body, "body", ("mannequin", "posture"))
         spec = read_mapping(body["mannequin"], "body.mannequin", "a mapping {stature, mass, sex}")

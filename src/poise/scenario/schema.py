@@ -9,6 +9,7 @@ A scenario (version 1) reads::
       com_velocity: [0, 0, 0]   # [m/s], optional (XCoM)
       leg_length: 0.95          # [m], optional (XCoM pendulum length)
     # body: {mannequin: {stature: 1.75, mass: 75, sex: male}, posture: standing}
+    # body: {urdf: robot.urdf, contact_sites: {...}, posture: standing}  # or mjcf: (ModelBody)
     contacts:
       - {type: point, position: [x, y, z], normal: [nx, ny, nz], mu: 0.7}
       - {type: frictionless, position: [...], normal: [...]}
@@ -42,10 +43,12 @@ __all__ = [
     "CONTACT_TYPES",
     "FRICTION_APPROXIMATIONS",
     "FRICTION_MODELS",
+    "MODEL_FORMATS",
     "SCENARIO_VERSIONS",
     "ContactDescription",
     "FrictionDescription",
     "MannequinBody",
+    "ModelBody",
     "PointMassBody",
     "Scenario",
 ]
@@ -61,6 +64,8 @@ CONTACT_TYPES: Final[tuple[str, ...]] = (
     "rectangle",
     "site",
 )
+MODEL_FORMATS: Final[tuple[str, ...]] = ("urdf", "mjcf")
+"""The keys of a body loaded from a file: ``urdf:`` or ``mjcf:``."""
 FRICTION_MODELS: Final[tuple[str, ...]] = ("exact", "pyramid")
 FRICTION_APPROXIMATIONS: Final[tuple[str, ...]] = ("inner", "outer")
 MINIMUM_PYRAMID_EDGES: Final[int] = 3
@@ -98,6 +103,49 @@ class MannequinBody:
     posture: str | Mapping[str, float]
 
     def __post_init__(self) -> None:
+        if not isinstance(self.posture, str):
+            object.__setattr__(self, "posture", MappingProxyType(dict(self.posture)))
+
+
+@dataclass(frozen=True)
+class ModelBody:
+    """A humanoid loaded from a URDF or MJCF file, its contact sites and the posture it holds.
+
+    ``format`` is ``"urdf"`` or ``"mjcf"``; ``path`` the model file, resolved against
+    the scenario file's folder, ``written`` the path as the file writes it.
+    ``contact_sites`` maps site names to the mappings :func:`poise.model.load_urdf`
+    takes (``frame``, ``shape``, ``half_length``, ``half_width`` [m], ``position`` [m],
+    ``rpy`` [rad]); ``lock_joints`` names joints fixed at 0 or maps them to a value
+    [rad, or m for a prismatic joint]; ``max_torques`` maps joint names to τ_max
+    [N·m]; ``stature`` [m] or ``None`` (the model's frames' height). ``posture`` is a
+    posture name or joint angles in degrees (a prismatic joint in metres);
+    ``ground`` the sites a joint-angle posture rests flat on z = 0 (``None``: the
+    lowest point of ``l_sole`` and ``r_sole`` on z = 0).
+    """
+
+    format: str
+    path: Path
+    written: str
+    contact_sites: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    lock_joints: tuple[str, ...] | Mapping[str, float] = ()
+    max_torques: Mapping[str, float] = field(default_factory=dict)
+    stature: float | None = None
+    posture: str | Mapping[str, float] = "standing"
+    ground: tuple[str, ...] | None = None
+
+    def __post_init__(self) -> None:
+        if self.format not in MODEL_FORMATS:
+            raise ScenarioError(
+                f"body format must be one of {MODEL_FORMATS}, got {self.format!r}; "
+                "write `urdf: FILE` or `mjcf: FILE`"
+            )
+        sites = {
+            str(name): MappingProxyType(dict(spec)) for name, spec in self.contact_sites.items()
+        }
+        object.__setattr__(self, "contact_sites", MappingProxyType(sites))
+        if not isinstance(self.lock_joints, tuple):
+            object.__setattr__(self, "lock_joints", MappingProxyType(dict(self.lock_joints)))
+        object.__setattr__(self, "max_torques", MappingProxyType(dict(self.max_torques)))
         if not isinstance(self.posture, str):
             object.__setattr__(self, "posture", MappingProxyType(dict(self.posture)))
 
@@ -175,7 +223,7 @@ class Scenario:
     """A whole scenario file, validated: body, contacts, friction, extra sections."""
 
     version: int
-    body: PointMassBody | MannequinBody
+    body: PointMassBody | MannequinBody | ModelBody
     contacts: tuple[ContactDescription, ...]
     friction: FrictionDescription = field(default_factory=FrictionDescription)
     sections: Mapping[str, Any] = field(default_factory=dict)

@@ -41,7 +41,7 @@ from poise.errors import ModelError, ScenarioError, ShapeError
 from poise.scenario.build import BuiltScenario, build_scenario
 from poise.scenario.document import locate_error
 from poise.scenario.load import SCENARIO_SUFFIXES, load_scenario
-from poise.scenario.schema import Scenario
+from poise.scenario.schema import ModelBody, Scenario
 from poise.scenario.simulation_sections import (
     PanelDescription,
     PushDescription,
@@ -398,7 +398,8 @@ def _plan_simulation(
     if mannequin is None or built.configuration is None:
         raise ScenarioError(
             "body must be a mannequin in a simulated scenario, got a point mass; write "
-            "body: {mannequin: {stature: 1.75, mass: 75, sex: male}, posture: standing}"
+            "body: {mannequin: {stature: 1.75, mass: 75, sex: male}, posture: standing}, "
+            "or load a model with body: {urdf: FILE, contact_sites: ...}"
         )
     tasks = _scenario_section(parsed, "tasks")
     motion = _scenario_section(parsed, "motion")
@@ -420,6 +421,12 @@ def _plan_simulation(
     panel: PanelDescription | None = _scenario_section(parsed, "panel")
     recovery: RecoveryDescription | None = _scenario_section(parsed, "recovery")
     _check_recovery(recovery, pushes, total, asked=duration is not None)
+    if motion is not None and isinstance(parsed.body, ModelBody):
+        raise ScenarioError(
+            f"motion must go with a built-in mannequin body, got {str(motion)!r} for the "
+            f"{parsed.body.format.upper()} model {parsed.body.written!r}; its builder places "
+            "the mannequin's seat and sites: list the controller's tasks instead"
+        )
     if motion is not None:
         builder = _motion_builder(str(motion))
 
