@@ -163,7 +163,7 @@ def test_rigid_motion_of_the_stance_moves_the_cone_by_the_adjoint(seed):
     assert contains_all(expected.halfspaces, moved.rays)
 
 
-@settings(max_examples=6)
+@settings(max_examples=25, deadline=None)
 @given(seed=seeds)
 def test_membership_agrees_with_an_lp_over_the_generators(seed):
     """For 60 random wrenches per stance, cone.contains equals LP feasibility of G λ = w, λ ≥ 0."""
