@@ -99,7 +99,7 @@ def test_capability_matches_an_independent_lp():
         if np.isinf(theirs):
             assert np.isinf(ours)
         else:
-            assert ours == pytest.approx(theirs, rel=1e-6, abs=1e-6)
+            assert ours == pytest.approx(theirs, rel=1e-8, abs=1e-8)
 
 
 def test_normal_force_bound_limits_a_downward_push():
@@ -184,7 +184,7 @@ def test_joint_torque_limits_a_downward_push_on_the_hand(seated):
     result = balance.compute_force_capability(mannequin, q, stance, "r_grasp", direction)
     limits = np.array([joint.max_torque for joint in mannequin.joints])
     expected = _independent_joint_lp(mannequin, q, stance, "r_grasp", direction, limits)
-    assert result.magnitude == pytest.approx(expected, rel=1e-6)
+    assert result.magnitude == pytest.approx(expected, rel=1e-8)
     assert result.limiting and all(f.kind == "joint" for f in result.limiting)
     names = [joint.name for joint in mannequin.joints]
     for factor in result.limiting:
@@ -217,7 +217,7 @@ def test_strong_joints_leave_the_contacts_limiting(seated):
         result.point,
         direction,
     )
-    assert result.magnitude == pytest.approx(contacts_only.magnitude, rel=1e-6)
+    assert result.magnitude == pytest.approx(contacts_only.magnitude, rel=1e-8)
     assert result.limiting and all(f.kind == "contact" for f in result.limiting)
 
 
