@@ -4,8 +4,11 @@ and simulated with tasks on the ideal, Pinocchio and MuJoCo engines."""
 
 from __future__ import annotations
 
+import ast
 import json
+import re
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -265,3 +268,52 @@ def test_the_commands_take_a_model_body(
     )
     summary = json.loads(capsys.readouterr().out)
     assert (summary["engine"], summary["qp_failures"]) == ("pinocchio", 0)
+
+
+PAGE = Path(__file__).resolve().parents[2] / "docs" / "scenarios.md"
+SECTION = "## A body from a URDF or MJCF file\n"
+
+
+def _section() -> str:
+    text = PAGE.read_text(encoding="utf-8")
+    start = text.index(SECTION)
+    end = text.index("\n## ", start + len(SECTION))
+    return text[start:end]
+
+
+def test_the_pages_example_runs_and_gives_what_it_says(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """docs/scenarios.md's example of a URDF body runs from an empty folder; each `→ value`
+    it states is what the line gives (to the digits shown); its commands succeed (the
+    simulation shortened to 0.05 s)."""
+    section = _section()
+    blocks = re.findall(r"```python\n(.*?)```", section, flags=re.DOTALL)
+    assert len(blocks) == 1
+    monkeypatch.chdir(tmp_path)
+    namespace: dict[str, Any] = {}
+    checked = 0
+    source = blocks[0]
+    for statement in ast.parse(source).body:
+        line = source.splitlines()[(statement.end_lineno or 1) - 1]
+        stated = line.partition("→")[2].strip()
+        if not stated:
+            exec(compile(ast.Module([statement], []), "scenarios.md", "exec"), namespace)
+            continue
+        assert isinstance(statement, ast.Expr)
+        value = eval(compile(ast.Expression(statement.value), "scenarios.md", "eval"), namespace)
+        decimals = len(stated.partition(".")[2])
+        assert round(float(value), decimals) == float(stated), (line, value)
+        checked += 1
+    assert checked == 2
+    commands = re.findall(r"^    (poise .*)$", section, flags=re.MULTILINE)
+    assert commands == [
+        "poise analyze reach_urdf.yaml",
+        "poise simulate reach_urdf.yaml --engine pinocchio",
+    ]
+    for command in commands:
+        arguments = command.split()[1:]
+        if arguments[0] == "simulate":
+            arguments += ["--duration", "0.05"]  # the 0.5 s of the file take about 2 s
+        assert main(arguments) == 0, command
+    assert "statically balanced: BALANCED" in capsys.readouterr().out
