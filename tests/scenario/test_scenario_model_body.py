@@ -342,7 +342,7 @@ BUILD_ERRORS = [
         ("site: r_sole", "site: r_toe"),
         10,
         "contacts[1].site must be one of the mannequin's sites ['l_sole', 'r_sole'], got "
-        "'r_toe'; check the name",
+        "'r_toe'; check the name, or add the site to body.contact_sites",
     ),
 ]
 
@@ -382,4 +382,21 @@ def test_a_seated_motion_builder_is_refused_for_a_model_body(tmp_path: Path) -> 
         f"{path}, line 11: motion must go with a built-in mannequin body, got 'sit_to_stand' "
         "for the URDF model 'tiny.urdf'; its builder places the mannequin's seat and sites: "
         "list the controller's tasks instead"
+    )
+
+
+def test_a_panel_is_refused_for_a_body_placed_on_its_ground_sites(tmp_path: Path) -> None:
+    """The overhead builder stands the body by its posture alone: `ground` would be ignored."""
+    text = SCENARIO.replace("posture: standing", "posture: {}\n  ground: [l_sole, r_sole]")
+    text += (
+        "tasks:\n  - {type: com, level: 0}\n"
+        "panel: {sites: [l_sole], push_direction: [0, 0, 1], force: 10, ramp_time: 1}\n"
+    )
+    path = _write(tmp_path, text)
+    with pytest.raises(ScenarioError) as caught:
+        build_simulation(path)
+    assert str(caught.value) == (
+        f"{path}, line 14: panel must go with a body its posture alone places, got "
+        "body.ground ['l_sole', 'r_sole']; remove body.ground (the panel's builder stands "
+        "the body on l_sole and r_sole) or the panel"
     )

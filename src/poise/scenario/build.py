@@ -107,9 +107,11 @@ def build_contact(description: ContactDescription, mannequin: Any | None = None)
             )
         sites = sorted(mannequin.contact_sites)
         if description.site not in mannequin.contact_sites:
+            loaded = mannequin.metadata.get("kind") == "loaded"
             raise ScenarioError(
                 f"{description.path}.site must be one of the mannequin's sites {sites}, "
                 f"got {description.site!r}; check the name"
+                + (", or add the site to body.contact_sites" if loaded else "")
             )
         return Contact.at_site(mannequin, str(description.site), mu)
     except ContactError as error:

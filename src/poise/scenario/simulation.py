@@ -504,6 +504,12 @@ def _overhead_plan(
     """The overhead-assembly plan: the panel's builder, the scenario's posture and feet."""
     mannequin: Any = built.mannequin
     body = built.scenario.body
+    if isinstance(body, ModelBody) and body.ground is not None:
+        raise ScenarioError(
+            f"panel must go with a body its posture alone places, got body.ground "
+            f"{list(body.ground)}; remove body.ground (the panel's builder stands the body "
+            "on l_sole and r_sole) or the panel"
+        )
     posture = getattr(body, "posture", "standing")
     posture_value = posture if isinstance(posture, str) else dict(posture)
     mus = [float(contact.mu) for contact in built.stance.contacts]
