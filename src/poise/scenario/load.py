@@ -191,7 +191,9 @@ def _read_body(value: Any, source: Path | None) -> PointMassBody | MannequinBody
         return MannequinBody(stature=stature, mass=mass, sex=sex, posture=posture)
     check_keys(body, "body", ("mass", "com", "com_velocity", "leg_length"))
     mass = read_number(
-        require(body, "mass", "body", "mass in kilograms, or a `mannequin:` entry"),
+        require(
+            body, "mass", "body", "mass in kilograms, or a `mannequin:`, `urdf:` or `mjcf:` entry"
+        ),
         "body.mass",
         strictly_positive=True,
         fix="give the mass in kilograms",

@@ -219,7 +219,9 @@ def read_model_body(body: Mapping[str, Any], source: Path | None) -> ModelBody:
     """
     check_keys(body, "body", MODEL_BODY_KEYS)
     kinds = [kind for kind in MODEL_FORMATS if kind in body]
-    if len(kinds) != 1:
+    if not kinds:
+        raise ScenarioError("body.urdf is missing; add it (the model file), or give body.mjcf")
+    if len(kinds) > 1:
         raise fail(
             f"body.{kinds[1]}",
             "absent when body.urdf is given (one model file per body)",
