@@ -10,10 +10,11 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 import pytest
+import yaml
 
 from poise.errors import ScenarioError
 from poise.scenario.build import build_scenario
-from poise.scenario.load import load_scenario
+from poise.scenario.load import load_scenario, parse_scenario
 from poise.scenario.schema import ModelBody
 from poise.scenario.simulation import build_simulation
 
@@ -400,3 +401,50 @@ def test_a_panel_is_refused_for_a_body_placed_on_its_ground_sites(tmp_path: Path
         "body.ground ['l_sole', 'r_sole']; remove body.ground (the panel's builder stands "
         "the body on l_sole and r_sole) or the panel"
     )
+
+
+def test_a_model_error_names_the_scenario_key_that_fixes_it(tmp_path: Path) -> None:
+    """The model layer's fixes are keyword arguments (`lock_joints=[...]`); a scenario's error
+    names the body key instead, and a lock value out of range is the lock's field."""
+    path = _write(tmp_path, SCENARIO)
+    model = tmp_path / "tiny.urdf"
+    text = model.read_text(encoding="utf-8")
+    model.write_text(
+        text.replace('"left_hip_pitch" type="revolute"', '"left_hip_pitch" type="continuous"'),
+        encoding="utf-8",
+    )
+    message = _error(path)
+    assert message.startswith(f"{path}, line 3: body.urdf: joint 'left_hip_pitch' is continuous")
+    assert message.endswith("or fix it with `lock_joints: ['left_hip_pitch']` in body")
+    model.write_text(text, encoding="utf-8")
+    locked = SCENARIO.replace(
+        "  posture: standing\n", "  posture: standing\n  lock_joints: {left_hip_pitch: 2}\n"
+    )
+    assert _error(_write(tmp_path, locked)) == (
+        f"{path}, line 8: body.lock_joints: joint 'left_hip_pitch' at 2.0 is outside its range "
+        "[-1, 1]; give a value in range"
+    )
+
+
+def test_a_document_without_a_file_reads_its_model_path_from_the_working_folder(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """parse_scenario of a mapping (no scenario file): a relative model path starts from the
+    working folder, an absolute one is kept."""
+    _write_model(tmp_path / "models")
+    document = yaml.safe_load(SCENARIO.replace("urdf: tiny.urdf", "urdf: models/tiny.urdf"))
+    monkeypatch.chdir(tmp_path)
+    body = parse_scenario(document).body
+    assert isinstance(body, ModelBody) and body.path == Path("models/tiny.urdf")
+    document["body"]["urdf"] = str(tmp_path / "models" / "tiny.urdf")
+    built = build_scenario(parse_scenario(document))
+    assert built.mass == pytest.approx(16.0)
+    monkeypatch.chdir(tmp_path / "models")
+    with pytest.raises(
+        ScenarioError,
+        match=r"^body\.urdf must be an existing URDF file, got "
+        r"'models/tiny.urdf', which does not exist .*; check the path, from here$",
+    ):
+        parse_scenario(
+            yaml.safe_load(SCENARIO.replace("urdf: tiny.urdf", "urdf: models/tiny.urdf"))
+        )
