@@ -54,6 +54,7 @@ __all__ = ["check_mjcf_equalities", "export_mjcf", "load_mjcf", "mjcf_string", "
 SITE_THICKNESS: Final[float] = 0.001  # [m], half thickness of a rectangle site's box
 POINT_SITE_RADIUS: Final[float] = 0.01  # [m], radius of a point site's sphere
 MIN_PRINCIPAL_MOMENT: Final[float] = 1e-9  # [kg·m²], least moment written (1 g at 1 mm)
+MIN_MOVING_MASS: Final[float] = 1e-6  # [kg], written for a massless link that moves (1 mg)
 TRIANGLE_TOLERANCE: Final[float] = 1e-9  # [-], relative slack of A + B ≥ C for rounding
 
 
@@ -159,6 +160,10 @@ def _write_body(
         quat=_format(_quat_wxyz(placement.rotation)),
     )
     inertia = model.inertias[last]
+    if inertia.mass == 0.0 and body.joints[0] != 1:
+        # A massless link that moves (between the axes of a multi-axis joint written
+        # link by link, as a URDF must): MuJoCo refuses it, so it gets a speck of mass.
+        inertia = pin.Inertia(MIN_MOVING_MASS, np.zeros(3), np.eye(3) * MIN_PRINCIPAL_MOMENT)
     if inertia.mass > 0.0:
         matrix = mujoco_inertia(name, np.array(inertia.inertia))
         ET.SubElement(
