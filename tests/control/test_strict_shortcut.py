@@ -25,6 +25,7 @@ from poise.control.settings import ControllerSettings
 TIME_STEP = 2e-3  # [s]
 STEPS = 100
 SOLVER_AGREEMENT = 1e-6  # [m/s², rad/s², N·m, N] two ProxQP routes to one optimum
+RELAXED_AGREEMENT = 1e-4  # [m/s², rad/s², N·m, N] the same, on steps whose cascade relaxes
 
 
 def _outputs(result) -> np.ndarray:
@@ -82,7 +83,13 @@ def test_conflicting_levels_above_fall_back_to_the_cascade(humanoid):
     q, v = humanoid.configuration, np.zeros(humanoid.model.nv)
     for step in range(5):
         fast, plain = shortcut.step(q, v, step * TIME_STEP), cascade.step(q, v, step * TIME_STEP)
-        assert np.max(np.abs(_outputs(fast) - _outputs(plain))) < SOLVER_AGREEMENT
+        # The same QPs; these steps relax (hundreds of ProxQP iterations on a poorly
+        # conditioned cascade), where rounding that depends on the arrays' alignment
+        # moves the solution by up to ~2e-5 from one run to the next (measured; two
+        # runs of the plain cascade differ as much), the level residuals by ~2e-9.
+        assert np.max(np.abs(_outputs(fast) - _outputs(plain))) < RELAXED_AGREEMENT
+        for ours, theirs in zip(fast.levels, plain.levels, strict=True):
+            assert ours.residual == pytest.approx(theirs.residual, rel=1e-7)
         assert fast.levels[0].residual > 0.1  # the reach is out of the cones' range
         v = v + TIME_STEP * plain.acceleration
         q = pin.integrate(humanoid.model, q, TIME_STEP * v)
@@ -118,5 +125,5 @@ def test_the_cascade_after_a_shortcut_run_starts_afresh(humanoid):
     assert controller._workspaces["level:0"] is not first
     tasks = _far_reach_tasks(humanoid, (0, 1))
     cold = WholeBodyController(humanoid.model, tasks, humanoid.contacts)
-    reference = cold.step(q, v, 1.0)
-    assert np.max(np.abs(_outputs(fallback) - _outputs(reference))) < SOLVER_AGREEMENT
+    reference = cold.step(q, v, 1.0)  # a relaxed step, as in the test above
+    assert np.max(np.abs(_outputs(fallback) - _outputs(reference))) < RELAXED_AGREEMENT
