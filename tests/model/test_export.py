@@ -10,6 +10,7 @@ import pinocchio as pin
 import pytest
 
 import poise
+from humanoid_files import LEG, TINY_BIPED
 from poise.errors import ModelError
 from poise.model import (
     POSTURES,
@@ -143,31 +144,6 @@ def test_mjcf_round_trip_in_pinocchio(mannequin: poise.Mannequin, tmp_path: Path
             _com(mannequin, mannequin.posture(name)),
             atol=COM_TOLERANCE,
         )
-
-
-TINY_BIPED = """<?xml version="1.0"?>
-<robot name="tiny_biped">
-  <link name="torso">
-    <inertial><origin xyz="0 0 0.2"/><mass value="10"/>
-      <inertia ixx="0.3" ixy="0" ixz="0" iyy="0.3" iyz="0" izz="0.1"/></inertial>
-  </link>
-  {legs}
-</robot>
-"""
-LEG = """
-  <link name="{side}_leg">
-    <inertial><origin xyz="0 0 -0.25"/><mass value="3"/>
-      <inertia ixx="0.07" ixy="0" ixz="0" iyy="0.07" iyz="0" izz="0.005"/></inertial>
-  </link>
-  <joint name="{side}_hip_pitch" type="revolute">
-    <origin xyz="0 {y} 0"/><parent link="torso"/><child link="{side}_leg"/>
-    <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="50" velocity="5"/>
-  </joint>
-  <link name="{side}_foot_link"/>
-  <joint name="{side}_foot_fixed" type="fixed">
-    <origin xyz="0.03 0 -0.5"/><parent link="{side}_leg"/><child link="{side}_foot_link"/>
-  </joint>
-"""
 
 
 def test_load_foreign_urdf_humanoid(tmp_path: Path) -> None:

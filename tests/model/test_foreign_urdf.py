@@ -6,14 +6,13 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-import mujoco
 import numpy as np
 import pinocchio as pin
 import pytest
 
+from humanoid_files import LEG, mujoco_mass_matrix
 from poise.errors import ModelError
-from poise.model import Mannequin, export_mjcf, load_mjcf, load_urdf
-from poise.model.mjcf import mujoco_qpos
+from poise.model import export_mjcf, load_mjcf, load_urdf
 
 BIPED = """<?xml version="1.0"?>
 <robot name="biped">
@@ -31,20 +30,6 @@ BIPED = """<?xml version="1.0"?>
     <axis xyz="0 1 0"/><limit lower="{lower}" upper="1" effort="10" velocity="5"/>
   </joint>
 </robot>
-"""
-LEG = """
-  <link name="{side}_leg">
-    <inertial><origin xyz="0 0 -0.25"/><mass value="3"/>
-      <inertia ixx="0.07" ixy="0" ixz="0" iyy="0.07" iyz="0" izz="0.005"/></inertial>
-  </link>
-  <joint name="{side}_hip_pitch" type="revolute">
-    <origin xyz="0 {y} 0"/><parent link="torso"/><child link="{side}_leg"/>
-    <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="50" velocity="5"/>
-  </joint>
-  <link name="{side}_foot_link"/>
-  <joint name="{side}_foot_fixed" type="fixed">
-    <origin xyz="0.03 0 -0.5"/><parent link="{side}_leg"/><child link="{side}_foot_link"/>
-  </joint>
 """
 SOLES = {
     site: {"frame": f"{side}_foot_link", "shape": "rectangle", "half_length": 0.1,
@@ -97,23 +82,6 @@ def test_joint_whose_zero_is_outside_its_range_must_be_given(tmp_path: Path) -> 
     assert data.oMf[mannequin.frame_id("left_foot_link")].translation[2] == pytest.approx(0.0)
 
 
-def _mujoco_mass_matrix(mannequin: Mannequin, path: Path, q: np.ndarray) -> np.ndarray:
-    """MuJoCo's M(q) of the export in Pinocchio's velocity order (root upright: the free
-    joint's velocity is then Pinocchio's, the joints are permuted)."""
-    model = mujoco.MjModel.from_xml_path(str(path))
-    data = mujoco.MjData(model)
-    order = [model.joint(i).name for i in range(1, model.njnt)]
-    data.qpos[:] = mujoco_qpos(mannequin, q, order)
-    mujoco.mj_forward(model, data)
-    matrix = np.zeros((model.nv, model.nv))
-    mujoco.mj_fullM(model, data, matrix)
-    permutation = np.zeros((model.nv, model.nv))
-    permutation[0:6, 0:6] = np.eye(6)
-    for row, name in enumerate(order, start=6):
-        permutation[row, mannequin.joint(name).idx_v] = 1.0
-    return np.asarray(permutation.T @ matrix @ permutation)
-
-
 def test_point_mass_exports_to_mujoco(tmp_path: Path) -> None:
     """A point-mass link (zero moments, rounded) is written with moments MuJoCo accepts; its
     mass matrix stays Pinocchio's to the 10⁻⁹ kg·m² written."""
@@ -123,7 +91,7 @@ def test_point_mass_exports_to_mujoco(tmp_path: Path) -> None:
     exported = export_mjcf(mannequin, tmp_path / "b.xml")
     expected = pin.crba(mannequin.model, mannequin.create_data(), q)
     expected = np.triu(expected) + np.triu(expected, 1).T
-    np.testing.assert_allclose(_mujoco_mass_matrix(mannequin, exported, q), expected, atol=1e-8)
+    np.testing.assert_allclose(mujoco_mass_matrix(mannequin, exported, q), expected, atol=1e-8)
 
 
 def test_inertia_breaking_the_triangle_inequality_is_named_at_export(tmp_path: Path) -> None:

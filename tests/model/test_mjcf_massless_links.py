@@ -3,21 +3,15 @@ as a URDF must) is written to MJCF with a speck of mass, which MuJoCo requires."
 
 from __future__ import annotations
 
-import importlib.util
 from pathlib import Path
 
 import mujoco
 import numpy as np
 import pinocchio as pin
 
+from humanoid_files import mujoco_mass_matrix
 from poise.model import build_mannequin, export_mjcf, export_urdf, load_urdf
 from poise.model.mjcf import MIN_MOVING_MASS, MIN_PRINCIPAL_MOMENT, mjcf_string
-
-_SOURCE = Path(__file__).with_name("test_foreign_urdf.py")
-_SPEC = importlib.util.spec_from_file_location("_foreign_urdf", _SOURCE)
-assert _SPEC is not None and _SPEC.loader is not None
-_FOREIGN = importlib.util.module_from_spec(_SPEC)
-_SPEC.loader.exec_module(_FOREIGN)
 
 
 def test_the_mannequins_urdf_loaded_back_runs_on_mujoco(tmp_path: Path) -> None:
@@ -44,7 +38,7 @@ def test_the_mannequins_urdf_loaded_back_runs_on_mujoco(tmp_path: Path) -> None:
     q[3:7] = (0.0, 0.0, 0.0, 1.0)  # root upright: the free joint's velocity is Pinocchio's
     expected = pin.crba(loaded.model, loaded.create_data(), q)
     expected = np.triu(expected) + np.triu(expected, 1).T
-    ours = _FOREIGN._mujoco_mass_matrix(loaded, exported, q)
+    ours = mujoco_mass_matrix(loaded, exported, q)
     # A speck of mass m at most ~1 m from any axis adds at most m to an entry, and its
     # rotational inertia adds MIN_PRINCIPAL_MOMENT per link.
     bound = len(massless) * (MIN_MOVING_MASS * 4.0 + MIN_PRINCIPAL_MOMENT)

@@ -1,4 +1,5 @@
-"""A model loaded from URDF, whose links carry no solids, is drawn with capsules and balls."""
+"""A model loaded from URDF, whose links carry no solids, is drawn with capsules and balls
+(the walker of ``tests/humanoid_files.py``: 20 kg torso, 6 kg thighs, 3 kg shanks, 1 kg feet)."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from humanoid_files import WALKER_SOLES, write_walker
 from poise.contact.contact import Contact
 from poise.control.controller import WholeBodyController
 from poise.control.tasks.com_task import CoMTask
@@ -19,54 +21,11 @@ from poise.report.scene import build_scene
 from poise.report.scene_shapes import DRAWING_DENSITY, compute_drawn_shapes
 from poise.simulate.simulator import simulate
 
-BIPED = """<?xml version="1.0"?>
-<robot name="walker">
-  <link name="torso">
-    <inertial><origin xyz="0 0 0.2"/><mass value="20"/>
-      <inertia ixx="0.5" ixy="0" ixz="0" iyy="0.5" iyz="0" izz="0.2"/></inertial>
-  </link>
-  {legs}
-</robot>
-"""
-LEG = """
-  <link name="{side}_thigh">
-    <inertial><origin xyz="0 0 -0.2"/><mass value="6"/>
-      <inertia ixx="0.08" ixy="0" ixz="0" iyy="0.08" iyz="0" izz="0.01"/></inertial>
-  </link>
-  <joint name="{side}_hip" type="revolute">
-    <origin xyz="0 {y} 0"/><parent link="torso"/><child link="{side}_thigh"/>
-    <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="200" velocity="5"/>
-  </joint>
-  <link name="{side}_shank">
-    <inertial><origin xyz="0 0 -0.2"/><mass value="3"/>
-      <inertia ixx="0.04" ixy="0" ixz="0" iyy="0.04" iyz="0" izz="0.005"/></inertial>
-  </link>
-  <joint name="{side}_knee" type="revolute">
-    <origin xyz="0 0 -0.4"/><parent link="{side}_thigh"/><child link="{side}_shank"/>
-    <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="200" velocity="5"/>
-  </joint>
-  <link name="{side}_foot">
-    <inertial><origin xyz="0.03 0 -0.02"/><mass value="1"/>
-      <inertia ixx="0.002" ixy="0" ixz="0" iyy="0.004" iyz="0" izz="0.004"/></inertial>
-  </link>
-  <joint name="{side}_ankle" type="revolute">
-    <origin xyz="0 0 -0.4"/><parent link="{side}_shank"/><child link="{side}_foot"/>
-    <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="200" velocity="5"/>
-  </joint>
-"""
-SOLES = {
-    site: {"frame": f"{side}_foot", "shape": "rectangle", "half_length": 0.1,
-           "half_width": 0.05, "position": [0.03, 0.0, -0.05]}
-    for site, side in (("l_sole", "left"), ("r_sole", "right"))
-}  # fmt: skip
-
 
 @pytest.fixture(scope="module")
 def walker(tmp_path_factory):
-    path = Path(tmp_path_factory.mktemp("walker")) / "walker.urdf"
-    legs = LEG.format(side="left", y=0.1) + LEG.format(side="right", y=-0.1)
-    path.write_text(BIPED.format(legs=legs), encoding="utf-8")
-    return load_urdf(path, contact_sites=SOLES)
+    path = write_walker(Path(tmp_path_factory.mktemp("walker")) / "walker.urdf")
+    return load_urdf(path, contact_sites=WALKER_SOLES)
 
 
 def test_a_link_between_two_joints_is_a_capsule_joining_them(walker):

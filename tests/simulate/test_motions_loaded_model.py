@@ -2,34 +2,23 @@
 
 from __future__ import annotations
 
-import importlib.util
 from pathlib import Path
 
 import pytest
 
+from humanoid_files import WALKER_SOLES, write_walker
 from poise.errors import ModelError
 from poise.model import load_urdf
 from poise.simulate.motions import build_quiet_standing, build_reaching
 
-# The small biped of the report's test of loaded models, read from that file.
-_SOURCE = Path(__file__).resolve().parents[1] / "report" / "test_scene_loaded_model.py"
-_SPEC = importlib.util.spec_from_file_location("_loaded_biped", _SOURCE)
-assert _SPEC is not None and _SPEC.loader is not None
-_BIPED = importlib.util.module_from_spec(_SPEC)
-_SPEC.loader.exec_module(_BIPED)
-BIPED, LEG, SOLES = _BIPED.BIPED, _BIPED.LEG, _BIPED.SOLES
-
 
 @pytest.fixture(scope="module")
 def urdf(tmp_path_factory) -> Path:
-    path = Path(tmp_path_factory.mktemp("walker")) / "walker.urdf"
-    legs = LEG.format(side="left", y=0.1) + LEG.format(side="right", y=-0.1)
-    path.write_text(BIPED.format(legs=legs), encoding="utf-8")
-    return path
+    return write_walker(Path(tmp_path_factory.mktemp("walker")) / "walker.urdf")
 
 
 def test_a_missing_site_is_named_with_how_to_give_it(urdf):
-    walker = load_urdf(urdf, contact_sites=SOLES)
+    walker = load_urdf(urdf, contact_sites=WALKER_SOLES)
     with pytest.raises(ModelError, match=r"\['r_grasp'\], it has \['l_sole', 'r_sole'\];.*"
                        r"contact_sites=\{name: \{'frame'"):  # fmt: skip
         build_reaching(walker)
@@ -37,7 +26,7 @@ def test_a_missing_site_is_named_with_how_to_give_it(urdf):
 
 def test_the_motions_build_on_a_loaded_model_with_the_sites_named(urdf):
     hand = {"frame": "torso", "shape": "point", "position": [0.2, -0.1, 0.3]}
-    walker = load_urdf(urdf, contact_sites={**SOLES, "r_grasp": hand})
+    walker = load_urdf(urdf, contact_sites={**WALKER_SOLES, "r_grasp": hand})
     q = walker.posture({"left_knee": 0.1, "right_knee": 0.1})
     setup = build_quiet_standing(walker, duration=0.1)
     assert {str(c.name) for c in setup.controller.active_contacts()} == {"l_sole", "r_sole"}
